@@ -83,12 +83,47 @@ def test_contact_mode_refuses_roads_it_would_have_to_resample(road, match):
         vv.Simulator(vv.presets.passenger_quarter_car(), road, 10.0, tire="contact")
 
 
-def test_contact_mode_refuses_damped_tires():
-    """Asserts contact mode raises for tire damping (and the 1/8 car's road damper), naming the reason."""
-    x = np.arange(-5, 20, 0.05)
-    for car in (vv.presets.one_eighth_car(), vv.QuarterCar(ms=300, mu=40, ks=2e4, cs=1.5e3, kt=2e5, ct=100.0)):
-        with pytest.raises(vv.ParameterError, match="undamped tires"):
-            vv.Simulator(car, vv.Profile(x, 0 * x), 10.0, tire="contact")
+DAMPED = {"tire_damped": QUARTER_CARS["tire_damped"], "bus": vv.presets.bus_quarter_car(),
+          "one_eighth": vv.presets.one_eighth_car()}
+
+
+@pytest.mark.parametrize("name", list(DAMPED))
+def test_damped_road_elements_match_statics_eigenvalues_and_the_bump_reference(name):
+    """Asserts contact mode with a damped tire (ct = 150 and 15020 N s/m) and with the 1/8 car's road damper:
+    static deflection and load within 0.1 % in a grid cell, damped eigenvalues within 0.5 % of the twin (the
+    damper runs on the known road rate, closed around MuJoCo's transition matrix as the stepping loop applies it),
+    and the 5 cm x 1 m bump at 10 m/s within 2 % of the peak vs solve_ivp."""
+    car = DAMPED[name]
+    for offset, errors in validate.check_contact_static(car, offsets=(0.0, 0.5)).items():
+        assert errors["deflection_error"] < 1e-3 and errors["load_error"] < 1e-3, (offset, errors)
+    x = np.arange(-5.0, 20.0, 0.05)
+    simulated = vv.Simulator(car, vv.Profile(x, 0 * x), 10.0, tire="contact").eigenvalues()
+    analytic = vv.LinearModel(car).eigenvalues()
+    for lam in analytic:
+        assert np.abs(simulated - lam).min() < 5e-3 * abs(lam), lam
+    for output, error in validate.check_bump(car, tire="contact")["max_error_over_peak"].items():
+        assert error < 2e-2, (output, error)
+
+
+@pytest.mark.parametrize("name", ["tire_damped", "bus"])
+def test_damped_tire_separating_bump_matches_the_reference(name):
+    """Asserts the separating bump with a damped tire in contact mode: airborne time and lift within 2 % of the
+    reference; the bus (28 kN corner) needs its heavier tread here, a 0.5 kg one sinks through the hfield."""
+    for corner, r in validate.check_separation(DAMPED[name], tire="contact").items():
+        assert r["reference_airborne_s"] > 0.02, r
+        assert abs(r["airborne_error"]) < 2e-2 and abs(r["lift_error"]) < 2e-2, (corner, r)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["tire_damped", "one_eighth"])
+def test_damped_road_elements_random_road_rms(name):
+    """Asserts class C RMS at 20 m/s with damped road elements in contact mode within 2 % of LinearModel.rms and
+    within 1 % of the point tire on the same realization."""
+    contact = validate.check_random_road(DAMPED[name], tire="contact")
+    point = validate.check_random_road(DAMPED[name], tire="point")
+    for output, error in contact["rel_error"].items():
+        assert abs(error) < 2e-2, (output, error)
+        assert abs(contact["simulated"][output] / point["simulated"][output] - 1.0) < 1e-2, output
 
 
 def test_contact_mode_is_not_batched():

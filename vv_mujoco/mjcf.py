@@ -23,12 +23,14 @@ Two tire modes (``tire=``):
   contact against a height field"). Under each corner a light tread body (:data:`TREAD_MASS`, not part of ``mu``)
   rides on its own vertical slide; the tire spring-damper acts between the wheel and the tread through a fixed
   tendon ``z_wheel - z_tread`` and the same unilateral actuator (it pushes only, so the wheel can fly while the tread
-  stays on the road, held by a constant :data:`TREAD_LOAD`). The tread's small sphere touches, near-rigidly, an
+  stays on the road, held by a constant down-force, :data:`TREAD_ACCEL` times its mass). Its spring acts on the tendon; its damper term is the
+  control ``ctrl = ct (z_road' - z_wheel')`` [N] that the simulator writes before every step from the known road rate
+  and the wheel velocity, so the clamp ``f = max(0, kt (z_tread - z_wheel) + ctrl)`` holds on the total force. (A
+  damper on the tendon velocity would pick up the tread's one-step velocity jolts at hfield facet edges, kN spikes.) The tread's small sphere touches, near-rigidly, an
   hfield on a road body of its own (slides x and z). The car never translates: the simulator overwrites each road
   body's state before every step (x = -distance travelled, z-velocity = speed x slope under the tread), so the
   contact sees the true normal closing velocity and no sliding. Each track's profile becomes one hfield asset
   (two identical rows, so the surface is linear in x between samples, normalized to [0, 1] above the profile minimum).
-  Tires must be undamped in this mode (see :func:`build_spec`'s error for why).
 """
 
 from __future__ import annotations
@@ -39,10 +41,11 @@ import mujoco
 import numpy as np
 
 from ._checks import ParameterError, one_of, positive
+from .linear import LinearModel
 from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar
 
 __all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "DEFAULT_TIMESTEP", "MODEL_FILES",
-           "TIRE_MODES", "TREAD_MASS", "TREAD_LOAD"]
+           "TIRE_MODES", "TREAD_MASS", "TREAD_RATED_LOAD", "TREAD_ACCEL"]
 
 DEFAULT_TIMESTEP = 2.5e-4
 """Default physics timestep [s]. At 0.25 ms the implicitfast integrator keeps every damped eigenvalue within about
@@ -58,9 +61,14 @@ MODEL_FILES = {
 
 TIRE_MODES = ("point", "contact")
 TREAD_MASS = 0.5
-"""Mass of the contact-mode tread body [kg]; it adds only fast real poles (about -1000 1/s and faster)."""
-TREAD_LOAD = 1000.0
-"""Constant down-force on each contact-mode tread [N], keeping it on the road while the wheel flies."""
+"""Mass of a contact-mode tread body [kg] under a static tire load up to :data:`TREAD_RATED_LOAD`; it adds only fast
+real poles (about -1000 1/s and faster)."""
+TREAD_RATED_LOAD = 4000.0
+"""Static tire load [N] above which the tread mass grows in proportion (a 28 kN bus corner gets 3.5 kg): the tread's
+contact force scales with its mass, and a tread too light for its load sinks through the hfield on a steep climb."""
+TREAD_ACCEL = 2000.0
+"""Constant down-force on each contact-mode tread per unit of its mass [N/kg], keeping it on the road while the
+wheel flies (1000 N on a 0.5 kg tread)."""
 _TREAD_RADIUS = 0.005  # [m] tread sphere: small against the road features, large enough not to sink into facets
 _CONTACT_IMPEDANCE = 0.998  # solimp d: near-rigid (static penetration ~ 5 micrometres), yet no ringing of the tread
 _CONTACT_GAP = 0.002  # [m] keep a contact row active across the convex kinks between hfield facets
@@ -144,14 +152,8 @@ def build_spec(vehicle, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "poin
         _write_corner(spec, layout, corner)
     _write_bars(spec, layout)
     if one_of("tire", tire, set(TIRE_MODES)) == "contact":
-        damped = [c.name or "the road element" for c in layout.corners if c.ct > 0]
-        if damped:
-            raise ParameterError(
-                f"tire='contact' needs undamped tires (ct = 0; for the 1/8 car c = 0), got damping at {damped}: "
-                "a damper through the tread picks up its one-step velocity jolts where it crosses hfield facet "
-                "edges (kN spikes); use tire='point'")
         lead_in = float(np.ptp([c.x for c in layout.corners])) + _LEAD_IN
-        _add_contact_tires(spec, layout, [_with_lead_in(t, lead_in) for t in _uniform_tracks(tracks)])
+        _add_contact_tires(spec, vehicle, [_with_lead_in(t, lead_in) for t in _uniform_tracks(tracks)])
     elif tracks is not None:
         raise ParameterError("tracks are used only with tire='contact'")
     return spec
@@ -186,22 +188,24 @@ def _with_lead_in(track, length: float):
     return np.concatenate([lead, x]), np.concatenate([np.full(count, z[0]), z])
 
 
-def _add_contact_tires(spec: mujoco.MjSpec, layout: Layout, tracks) -> None:
+def _add_contact_tires(spec: mujoco.MjSpec, vehicle, tracks) -> None:
     """Add the hfield road strips, treads and wheel-to-tread tire tendons of ``tire="contact"``."""
     spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    dt = spec.option.timestep
+    dt, layout = spec.option.timestep, vehicle.layout()
     for i, (x, z) in enumerate(tracks):
         span = max(float(np.ptp(z)), 1e-9)
         field = spec.add_hfield(name=f"track{i}", nrow=2, ncol=z.size,
                                 size=[0.5 * float(x[-1] - x[0]), _HFIELD_HALF_WIDTH, span, 0.1])
         field.userdata = list(np.tile((z - z.min()) / span, 2))
+    loads = LinearModel(vehicle).static_loads()
     for c in layout.corners:
+        mass = TREAD_MASS * max(1.0, loads[element("tire", c.name)] / TREAD_RATED_LOAD)
         upper = element("wheel", c.name) if c.has_wheel else "heave"
         index = min(1 if c.y < 0 else 0, len(tracks) - 1)
         x, z = tracks[index]
         tread = spec.worldbody.add_body(name=element("tread", c.name), pos=[c.x, c.y, 0.0])
         tread.add_joint(name=element("tread", c.name), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
-        tread.mass, tread.inertia = TREAD_MASS, [1e-5] * 3
+        tread.mass, tread.inertia = mass, [1e-5] * 3
         tread.add_geom(name=element("tread", c.name), type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[_TREAD_RADIUS, 0, 0],
                        pos=[0, 0, _TREAD_RADIUS], contype=1, conaffinity=1, condim=1, priority=1, gap=_CONTACT_GAP,
                        solimp=[_CONTACT_IMPEDANCE, _CONTACT_IMPEDANCE, 0.001, 0.5, 2], solref=[2 * dt, 1.0],
@@ -211,11 +215,12 @@ def _add_contact_tires(spec: mujoco.MjSpec, layout: Layout, tracks) -> None:
         length.wrap_joint(element("tread", c.name), -1.0)
         tire = spec.actuator(element("tire", c.name))
         tire.trntype, tire.target = mujoco.mjtTrn.mjTRN_TENDON, element("tire_length", c.name)
-        tire.gainprm[0] = 0.0  # f = -kt (z_upper - z_tread) - ct d/dt(...), clamped to f >= 0
+        tire.gainprm[0] = 1.0  # f = -kt (z_upper - z_tread) + ctrl, ctrl = ct (z_road' - z_upper'), f >= 0
+        tire.biasprm[2] = 0.0
         load = spec.add_actuator(name=element("tread_load", c.name), trntype=mujoco.mjtTrn.mjTRN_JOINT,
                                  target=element("tread", c.name))
         load.gainprm[0], load.biastype = 0.0, mujoco.mjtBias.mjBIAS_AFFINE
-        load.biasprm[:3] = [-TREAD_LOAD, 0.0, 0.0]
+        load.biasprm[:3] = [-TREAD_ACCEL * mass, 0.0, 0.0]
         road = spec.worldbody.add_body(name=element("road", c.name), pos=[c.x, c.y, 0.0])
         for axis, name in (([1, 0, 0], "road_x"), ([0, 0, 1], "road_z")):
             road.add_joint(name=element(name, c.name), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)

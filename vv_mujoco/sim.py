@@ -145,7 +145,8 @@ class _Plant:
         self.tendon = np.array([m.tendon(element("susp", c.name)).id if c.has_wheel else -1 for c in corners])
         self.tire_u = np.array([m.actuator(element("tire", c.name)).id for c in corners])
         self.active_u = np.array([m.actuator(element("active", c.name)).id for c in corners])
-        self.rate_gain = np.array([c.ct / c.kt for c in corners])  # ctrl = z_road + (ct/kt) z_road'
+        self.tire_damping = np.array([c.ct for c in corners])
+        self.rate_gain = self.tire_damping / np.array([c.kt for c in corners])  # ctrl = z_road + (ct/kt) z_road'
         sensor = lambda name: slice(m.sensor(name).adr[0], m.sensor(name).adr[0] + m.sensor(name).dim[0])
         self.s_accel = sensor("body_accel")
         self.s_angacc = sensor("body_angacc") if len(self.layout.dofs) > 1 else None
@@ -251,6 +252,10 @@ class _Plant:
         out[~w] = q[self.wheel_v[~w] if rate else self.wheel_q[~w]] - offset - road[~w]
         return out
 
+    def tire_damper(self, qvel, road_rate) -> np.ndarray:
+        """Contact mode: the tire damper force ``ct (z_road' - z_wheel')`` [N], the tire actuators' controls."""
+        return self.tire_damping * (road_rate - qvel[self.wheel_v])
+
     def wheel_vel(self, qvel, road_rate) -> np.ndarray:
         return np.where(self.has_wheel, qvel[self.wheel_v], road_rate)
 
@@ -313,7 +318,8 @@ class Simulator:
 
     def _controls(self, plant, z, rate) -> np.ndarray:
         ctrl = np.zeros((z.shape[0], plant.model.nu))
-        ctrl[:, plant.tire_u] = z + plant.rate_gain * rate
+        if plant.tire == "point":  # in contact mode the tire control is the damper force, set at each step
+            ctrl[:, plant.tire_u] = z + plant.rate_gain * rate
         return ctrl
 
     def run(self, duration: float, controller=None) -> Trajectory:
@@ -366,6 +372,8 @@ class Simulator:
             mujoco.mj_step1(m, d)
             state.road, state.road_rate = z[k], rate[k]
             d.ctrl[:] = ctrl[k]
+            if contact:
+                d.ctrl[plant.tire_u] = plant.tire_damper(d.qvel, rate[k])
             d.ctrl[plant.active_u] = controller(d.time, state)
             mujoco.mj_step2(m, d)
             mujoco.mj_getState(m, d, states[k], _STATE)
@@ -477,12 +485,18 @@ class Simulator:
         """MuJoCo's one-step map ``A`` (``mjd_transitionFD``, centred differences) about static equilibrium.
 
         States are ``[qpos deviations (as MuJoCo tangent), qvel]``; to first order in dt the lower-left block is
-        ``-M^-1 K dt``.
+        ``-M^-1 K dt``. In contact mode the tire damper control ``-ct z_wheel'`` (road at rest) is closed around
+        ``A`` as the stepping loop applies it: ``A + B F``.
         """
-        m, d = self.model, mujoco.MjData(self.model)
-        mujoco.mj_setState(m, d, self.plant.initial_state, _STATE)
-        A = np.zeros((2 * m.nv + m.na, 2 * m.nv + m.na))
-        mujoco.mjd_transitionFD(m, d, eps, True, A, None, None, None)
+        plant, m, d = self.plant, self.model, mujoco.MjData(self.model)
+        mujoco.mj_setState(m, d, plant.initial_state, _STATE)
+        n = 2 * m.nv + m.na
+        A, B = np.zeros((n, n)), np.zeros((n, m.nu))
+        mujoco.mjd_transitionFD(m, d, eps, True, A, B, None, None)
+        if plant.tire == "contact":
+            F = np.zeros((m.nu, n))
+            F[plant.tire_u, m.nv + plant.wheel_v] = -plant.tire_damping
+            A = A + B @ F
         return A
 
     def eigenvalues(self, eps: float = 1e-6) -> np.ndarray:
