@@ -134,3 +134,13 @@ def test_analytic_modules_never_import_mujoco():
             "import vv_mujoco.reference; assert not any(m.startswith('mujoco') for m in sys.modules), "
             "sorted(m for m in sys.modules if m.startswith('mujoco'))")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_two_track_rms_with_partial_coherence_converges_at_low_frequency():
+    """Asserts the partially coherent (rho = 0.5) full-car RMS on class C equals the band-limited integral as the
+    lower band edge goes to zero (the low-frequency tail converges and is not flagged as unbounded)."""
+    lm = vv.LinearModel(vv.presets.jazar_full_car())
+    full = lm.rms(vv.RoadPSD.iso8608("C"), 20.0, tracks=0.5)["suspension_travel_fl"]
+    narrow = lm.rms(vv.RoadPSD(vv.RoadPSD.iso8608("C").gd_n0, n_min=1e-4, n_max=10.0), 20.0,
+                    tracks=0.5)["suspension_travel_fl"]
+    assert full == pytest.approx(narrow, rel=1e-3)

@@ -103,6 +103,10 @@ def _suffix(base: str, corner: str) -> str:
 class LinearModel:
     """Linear analytic model of a vehicle about its static equilibrium.
 
+    Nonlinear suspension elements (:mod:`vv_mujoco.elements`) enter as their linearization at equilibrium: bump stops
+    are disengaged, the progressive spring's cubic term vanishes and a damper law counts with its mean low-speed
+    coefficient ``cs``; the MuJoCo model and :mod:`vv_mujoco.reference` simulate the full laws.
+
     Parameters
     ----------
     vehicle : OneEighthCar, QuarterCar, BicycleCar, HalfCar or FullCar
@@ -120,6 +124,14 @@ class LinearModel:
         self.vehicle = vehicle
         self.layout: Layout = vehicle.layout()
         self._assemble()
+        self._check_stops()
+
+    def _check_stops(self) -> None:
+        """Bump stops must lie outside static equilibrium: a rebound limit within each spring's static compression."""
+        loads = self.static_loads()
+        for c in self.layout.corners:
+            if c.stops is not None:
+                c.stops.check(c.ks, loads[_suffix("spring", c.name)] / c.ks)
 
     # ----------------------------------------------------------------------------------------------- assembly
     def _assemble(self) -> None:
@@ -357,6 +369,27 @@ class LinearModel:
         return np.sum(H * self._input_weights(freqs_hz, speed, one_of("tracks", tracks, {"identical", "opposite"})),
                       axis=1)
 
+    def separation_limit(self, freqs_hz, *, corner: str | None = None) -> np.ndarray:
+        """Road amplitude [m] at which a harmonic road first lifts a wheel off (Jazar & Marzbani 2024, ch. 14.2.2).
+
+        In contact the dynamic tire force is ``|H_F(f)| Y``; the wheel separates once it reaches the static load
+        ``F_0``, so ``Y_sep(f) = F_0 / |H_F(f)|``, with ``H_F`` the dynamic tire force per unit road displacement of
+        ``corner`` (default: the only corner) with only that corner's road moving.
+
+        Parameters
+        ----------
+        freqs_hz : array_like
+            Road frequencies [Hz], > 0.
+        corner : str, optional
+            Corner name (required for a model with several corners).
+        """
+        names = self.layout.corner_names
+        if corner is None and len(names) > 1:
+            raise ParameterError(f"corner must be one of {list(names)} for a model with several corners")
+        corner = names[0] if corner is None else one_of("corner", corner, names)
+        H = self.frf(freqs_hz, _suffix("tire_force", corner), corner=corner)
+        return self.static_loads()[_suffix("tire", corner)] / np.abs(H)
+
     def _input_weights(self, freqs_hz, speed, tracks) -> np.ndarray:
         """Road input at each corner per unit track amplitude, shape (nf, ncorner)."""
         x = np.array([c.x for c in self.layout.corners])
@@ -511,7 +544,7 @@ class LinearModel:
         for end, inner in ((0, 1), (-1, -2)):
             if density[end] <= 1e-12 * density.max():
                 continue
-            p = -np.log(density[end] / density[inner]) / (log_f[end] - log_f[inner])
+            p = -np.log(density[end] / density[inner]) / abs(log_f[end] - log_f[inner])
             if p <= 0.05:
                 raise ParameterError(f"the variance of {name} is unbounded for a road without band limits; "
                                      "give the RoadPSD n_min and n_max")

@@ -11,7 +11,15 @@ The XML files under ``assets/mjcf/`` hold topology only (bodies, joints, sites, 
   the simulator feeds ``ctrl = z_road + (ct / kt) z_road'`` (the road follower: height and rate of the road under the
   contact point), so the force is ``kt (z_road - z) + ct (z_road' - z')`` while in contact and 0 in the air;
 * the anti-roll bars: a fixed tendon ``roll - (z_wheel_left - z_wheel_right) / track`` [rad] of stiffness ``k_roll``;
-* an active actuator per corner on the suspension (force [N], + extends the suspension), zero by default.
+* an active actuator per corner on the suspension (force [N], + extends the suspension), zero by default, and a
+  damping-command actuator ``damper_cmd`` (force ``-ctrl x`` travel rate, ``ctrl`` in N s/m; the EH damper's
+  ``gamma I``), zero by default;
+* the nonlinear elements of :mod:`vv_mujoco.elements`, all native: each bump stop is a tendon on the suspension's
+  path with a dead band (``springlength`` from the compression to the rebound limit about the equilibrium length) and
+  polynomial stiffness ``[k - ks, 0, k3]``; the progressive spring a zero-width dead band at the equilibrium length
+  with stiffness ``[0, 0, ks3]``; a damper law sets the suspension tendon's damping to ``[0, b, 0]`` (the quadratic
+  term) and adds force-clamped affine actuators (``-c v`` clamped to one sign per side, and to ``c (1 - rho) vk`` for
+  the part below the knee), whose sum is the piecewise-linear law.
 
 For the 1/8 car the spring-damper joins the body to the road, so it is the road element itself.
 
@@ -151,6 +159,7 @@ def build_spec(vehicle, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "poin
     for corner in layout.corners:
         _write_corner(spec, layout, corner)
     _write_bars(spec, layout)
+    _write_nonlinear(spec, vehicle)
     if one_of("tire", tire, set(TIRE_MODES)) == "contact":
         lead_in = float(np.ptp([c.x for c in layout.corners])) + _LEAD_IN
         _add_contact_tires(spec, vehicle, [_with_lead_in(t, lead_in) for t in _uniform_tracks(tracks)])
@@ -258,6 +267,61 @@ def _write_corner(spec: mujoco.MjSpec, layout: Layout, c) -> None:
     tendon = spec.tendon(element("susp", c.name))
     tendon.stiffness = [c.ks, 0.0, 0.0]
     tendon.damping = [c.cs, 0.0, 0.0]
+
+
+_BIG_FORCE = 1e12  # [N] "unbounded" side of a clamped damper actuator
+_BIG_LENGTH = 1e3  # [m] open end of a one-sided dead band
+
+
+def _write_nonlinear(spec: mujoco.MjSpec, vehicle) -> None:
+    """Write the bump stops, progressive springs and damper laws of every corner (see the module docstring)."""
+    corners = [c for c in vehicle.layout().corners if c.has_wheel and (c.stops or c.damper or c.ks3 > 0)]
+    if not corners:
+        return
+    loads = LinearModel(vehicle).static_loads()  # also checks that the stops lie outside static equilibrium
+    reference = spec.compile()
+    for c in corners:
+        susp = element("susp", c.name)
+        length_eq = reference.tendon_lengthspring[reference.tendon(susp).id, 0] - loads[element("spring", c.name)] / c.ks
+        if c.stops is not None:
+            st = c.stops
+            _path_tendon(spec, susp, element("stop_bound", c.name), [st.k - c.ks, 0.0, st.k3],
+                         [length_eq - st.compression, _BIG_LENGTH])
+            _path_tendon(spec, susp, element("stop_rebound", c.name), [st.k_rebound - c.ks, 0.0, st.k3],
+                         [0.0, length_eq + st.rebound])
+        if c.ks3 > 0:
+            _path_tendon(spec, susp, element("progressive", c.name), [0.0, 0.0, c.ks3], [length_eq, length_eq])
+        if c.damper is not None:
+            _write_damper_law(spec, c)
+
+
+def _path_tendon(spec: mujoco.MjSpec, template: str, name: str, stiffness, springlength) -> None:
+    """A spatial tendon on the same sites as ``template`` with polynomial ``stiffness`` and a dead band."""
+    tendon = spec.add_tendon(name=name, stiffness=list(stiffness), springlength=list(springlength))
+    for wrap in spec.tendon(template).path:
+        tendon.wrap_site(wrap.target.name)
+    tendon.rgba = [0, 0, 0, 0]
+
+
+def _write_damper_law(spec: mujoco.MjSpec, c) -> None:
+    """Damper law ``-c [rho v + (1 - rho) sat(v, vk)] - b v|v|`` as tendon damping and clamped actuators."""
+    law = c.damper
+    susp = element("susp", c.name)
+    spec.tendon(susp).damping = [0.0, law.quadratic, 0.0]
+    knee = min(law.knee, _BIG_FORCE)
+    for side, sign, coefficient in zip(("bound", "rebound"), (-1.0, 1.0), law.coefficients(c.cs)):
+        for part, slope, reach in (("linear", law.knee_ratio, _BIG_FORCE),
+                                   ("knee", 1.0 - law.knee_ratio, knee)):
+            gain = coefficient * slope
+            if gain == 0.0:
+                continue
+            limit = min(abs(gain) * reach, _BIG_FORCE)
+            act = spec.add_actuator(name=element(f"damper_{side}_{part}", c.name),
+                                    trntype=mujoco.mjtTrn.mjTRN_TENDON, target=susp)
+            act.gainprm[0], act.biastype = 0.0, mujoco.mjtBias.mjBIAS_AFFINE
+            act.biasprm[:3] = [0.0, 0.0, -gain]
+            act.forcelimited = True
+            act.forcerange = sorted([0.0, -np.sign(gain) * sign * limit])
 
 
 def _write_bars(spec: mujoco.MjSpec, layout: Layout) -> None:

@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 from ._checks import ParameterError, nonnegative, positive
+from .elements import BumpStops, Damper, SemiActiveDamper
 
 __all__ = [
     "Corner",
@@ -32,6 +33,9 @@ __all__ = [
     "CornerLayout",
     "RollBar",
     "GRAVITY",
+    "BumpStops",
+    "Damper",
+    "SemiActiveDamper",
 ]
 
 GRAVITY = 9.81
@@ -49,6 +53,7 @@ class CornerLayout:
     """One suspension corner in the generic layout shared by the MJCF builder and the analytic twin.
 
     ``mu``, ``ks`` and ``cs`` are None for the 1/8 car, whose only element (``kt``, ``ct``) joins the body to the road.
+    The nonlinear elements (see :class:`Corner`) are None or 0 when absent.
     """
 
     name: str
@@ -59,6 +64,10 @@ class CornerLayout:
     cs: float | None
     kt: float
     ct: float
+    ks3: float = 0.0
+    stops: BumpStops | None = None
+    damper: Damper | None = None
+    semi_active: SemiActiveDamper | None = None
 
     @property
     def has_wheel(self) -> bool:
@@ -120,6 +129,15 @@ class Corner:
     ct : float
         Tire damping coefficient [N s/m], >= 0 (default 0; "damping of tires is much smaller than cs and can be
         ignored", Jazar & Marzbani 2024, p. 43).
+    ks3 : float
+        Progressive spring: cubic stiffness about static equilibrium [N/m^3], >= 0 (default 0); the spring force
+        along the suspension is ``-ks x - ks3 x^3`` at travel ``x`` from equilibrium.
+    stops : BumpStops, optional
+        Compression and rebound bump stops (default none).
+    damper : Damper, optional
+        A nonlinear damper law about the mean coefficient ``cs`` (asymmetric, digressive, quadratic; default linear).
+    semi_active : SemiActiveDamper, optional
+        A commanded EH damper adding ``gamma I`` to ``cs`` (default none).
     """
 
     mu: float
@@ -127,22 +145,38 @@ class Corner:
     cs: float
     kt: float
     ct: float = 0.0
+    ks3: float = 0.0
+    stops: BumpStops | None = None
+    damper: Damper | None = None
+    semi_active: SemiActiveDamper | None = None
 
     def __post_init__(self):
         _check_fields(self, {"mu": (positive, "kg"), "ks": (positive, "N/m"), "cs": (nonnegative, "N s/m"),
-                             "kt": (positive, "N/m"), "ct": (nonnegative, "N s/m")})
+                             "kt": (positive, "N/m"), "ct": (nonnegative, "N s/m"), "ks3": (nonnegative, "N/m^3")})
+        for name, kind in (("stops", BumpStops), ("damper", Damper), ("semi_active", SemiActiveDamper)):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, kind):
+                raise ParameterError(f"{name} must be a vv_mujoco.{kind.__name__} or None, got {type(value).__name__}")
+        if self.stops is not None:
+            self.stops.check(self.ks)  # the rebound limit against the static sag: LinearModel, which has the loads
 
     def scaled(self, factor: float) -> "Corner":
         """Return this corner with every mass, stiffness and damping multiplied by ``factor`` (> 0).
 
         Summing two identical corners is ``corner.scaled(2)``, as used to reduce a symmetric full car to a bicycle or
-        half car.
+        half car. Nonlinear elements scale their forces the same way.
         """
         factor = positive("factor", factor)
-        return Corner(**{f.name: getattr(self, f.name) * factor for f in fields(self)})
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        for name in ("mu", "ks", "cs", "kt", "ct", "ks3"):
+            values[name] *= factor
+        for name in ("stops", "damper", "semi_active"):
+            values[name] = values[name] and values[name].scaled(factor)
+        return Corner(**values)
 
     def _layout(self, name: str, x: float, y: float) -> CornerLayout:
-        return CornerLayout(name, x, y, self.mu, self.ks, self.cs, self.kt, self.ct)
+        return CornerLayout(name, x, y, self.mu, self.ks, self.cs, self.kt, self.ct, self.ks3, self.stops,
+                            self.damper, self.semi_active)
 
 
 @dataclass(frozen=True)
@@ -195,6 +229,8 @@ class QuarterCar:
         Tire stiffness [N/m], > 0.
     ct : float
         Tire damping [N s/m], >= 0 (default 0).
+    ks3, stops, damper, semi_active :
+        Nonlinear suspension elements, as for :class:`Corner` (defaults: none, the linear quarter car).
     """
 
     ms: float
@@ -203,18 +239,22 @@ class QuarterCar:
     cs: float
     kt: float
     ct: float = 0.0
+    ks3: float = 0.0
+    stops: BumpStops | None = None
+    damper: Damper | None = None
+    semi_active: SemiActiveDamper | None = None
 
     def __post_init__(self):
         positive("ms", self.ms, "kg")
         object.__setattr__(self, "ms", float(self.ms))
-        corner = Corner(self.mu, self.ks, self.cs, self.kt, self.ct)
+        corner = Corner(**{f.name: getattr(self, f.name) for f in fields(Corner)})
         for f in fields(corner):
             object.__setattr__(self, f.name, getattr(corner, f.name))
 
     @property
     def corner(self) -> Corner:
         """The suspension corner of this quarter car."""
-        return Corner(self.mu, self.ks, self.cs, self.kt, self.ct)
+        return Corner(**{f.name: getattr(self, f.name) for f in fields(Corner)})
 
     def layout(self) -> Layout:
         """The generic layout of this vehicle."""

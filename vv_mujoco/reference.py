@@ -1,4 +1,4 @@
-"""Independent reference solutions: the vehicle's equations of motion with unilateral tires, by ``scipy.solve_ivp``.
+r"""Independent reference solutions: the vehicle's equations of motion with unilateral tires, by ``scipy.solve_ivp``.
 
 The reference never imports MuJoCo. It integrates, in coordinates measured from the unloaded geometry and with gravity
 explicit,
@@ -7,8 +7,15 @@ explicit,
            \\qquad F_{t,j} = \\max\\bigl(0,\\; k_{t,j}(r_j - p_j^T q) + c_{t,j}(\\dot r_j - p_j^T \\dot q)\\bigr),
 
 where ``K_s, C_s`` are the suspension (and anti-roll bar) matrices of :class:`~vv_mujoco.linear.LinearModel` without
-the tires, ``p_j`` the point of corner j on its tire and ``f_g`` the weights. Contact loss and landing are located
-as ``solve_ivp`` events and integration restarts there, so each segment is smooth.
+the tires, ``p_j`` the point of corner j on its tire and ``f_g`` the weights. The nonlinear suspension elements of
+:mod:`vv_mujoco.elements` add, along each corner's travel ``x_j = a_j^T (q - q_0)`` from equilibrium (rate ``v_j``),
+
+.. math::  a_j \bigl[F_{stop}(x_j) - k_{s3} x_j^3 + F_d(v_j) + c_s v_j - \gamma I_j(t) v_j\bigr],
+
+the bump stops, the progressive spring, the damper law in place of the linear damper, and an EH damper's command.
+These laws are evaluated here from the parameter objects' documented formulas, never through MuJoCo. Contact loss
+and landing are located as ``solve_ivp`` events and integration restarts there, so each segment is smooth; each bump
+stop's engagement and release is located as an event too (the force is continuous there, so integration goes on).
 """
 
 from __future__ import annotations
@@ -38,6 +45,7 @@ class ReferenceResponse:
     road_rate: np.ndarray
     linear: LinearModel
     contact_events: tuple
+    stop_events: tuple = ()
 
     def output(self, name: str) -> np.ndarray:
         """Record of a :class:`LinearModel` output about static equilibrium (``tire_force``: dynamic part)."""
@@ -51,7 +59,7 @@ class ReferenceResponse:
         return dq @ o.cq + self.qd @ o.cv + self.qdd @ o.ca + self.road @ o.dr + self.road_rate @ o.dv
 
 
-def reference_response(vehicle, road, speed, t_eval, *, rtol: float = 1e-10, atol: float = 1e-12,
+def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: float = 1e-10, atol: float = 1e-12,
                        max_step: float = 1e-3) -> ReferenceResponse:
     """Solve the nonlinear (unilateral-tire) equations of motion from static equilibrium.
 
@@ -65,6 +73,8 @@ def reference_response(vehicle, road, speed, t_eval, *, rtol: float = 1e-10, ato
         Forward speed [m/s], or ``v(t)``, as for :class:`~vv_mujoco.sim.Simulator`.
     t_eval : array_like
         Increasing output times [s], starting at or after 0.
+    command : callable, optional
+        ``command(t) -> currents`` [A] per corner for EH semi-active dampers (open loop).
     rtol, atol, max_step : float
         ``solve_ivp`` (DOP853) tolerances and maximum step [s].
     """
@@ -84,41 +94,95 @@ def reference_response(vehicle, road, speed, t_eval, *, rtol: float = 1e-10, ato
         z, rate = road.at(lm.layout, speed, t)
         return kt * (z[0] - P.T @ y[:nq]) + ct * (rate[0] - P.T @ y[nq:])
 
+    suspension = _Suspension(lm, command)
+
+    def accel(t, y, force):
+        return Minv @ (-Ks @ y[:nq] - Cs @ y[nq:] + P @ force + fg + suspension.force(t, y))
+
     def rhs(t, y, contact):
-        force = np.where(contact, tire_argument(t, y), 0.0)
-        return np.concatenate([y[nq:], Minv @ (-Ks @ y[:nq] - Cs @ y[nq:] + P @ force + fg)])
+        return np.concatenate([y[nq:], accel(t, y, np.where(contact, tire_argument(t, y), 0.0))])
 
     t_eval = np.asarray(t_eval, dtype=float)
     y = np.concatenate([lm.static_state(), np.zeros(nq)])
     t0 = 0.0
     contact = tire_argument(0.0, y) > 0
-    events = []
+    events, stop_events = [], []
     pieces_t, pieces_y = [], []
     while True:
         triggers = [_crossing(tire_argument, j, -1.0 if contact[j] else 1.0) for j in range(len(kt))]
+        triggers += suspension.events
         sol = solve_ivp(rhs, (t0, t_eval[-1]), y, method="DOP853", t_eval=t_eval[(t_eval >= t0)],
                         args=(contact,), events=triggers, rtol=rtol, atol=atol, max_step=max_step, dense_output=False)
         if not sol.success:
             raise RuntimeError(f"reference integration failed at t = {sol.t[-1] if sol.t.size else t0}: "
                                f"{sol.message}")
+        end = sol.t_events[:len(kt)]
+        t_end = min((te[0] for te in end if te.size), default=np.inf)
+        stop_events += [(float(te), *label) for times, label in zip(sol.t_events[len(kt):], suspension.labels)
+                        for te in times if te < t_end]
         if sol.status != 1:
             pieces_t.append(sol.t)
             pieces_y.append(sol.y)
             break
-        j = min((i for i, te in enumerate(sol.t_events) if te.size), key=lambda i: sol.t_events[i][0])
+        j = min((i for i, te in enumerate(end) if te.size), key=lambda i: end[i][0])
         t0, y = sol.t_events[j][0], sol.y_events[j][0]
         pieces_t.append(sol.t[sol.t < t0])
         pieces_y.append(sol.y[:, sol.t < t0])
         contact = contact.copy()
         contact[j] = not contact[j]
         events.append((float(t0), lm.layout.corner_names[j], "landing" if contact[j] else "lift-off"))
+    stop_events.sort()
     t = np.concatenate(pieces_t)
     Y = np.concatenate(pieces_y, axis=1).T
     force = np.array([np.maximum(tire_argument(ti, yi), 0.0) for ti, yi in zip(t, Y)])
-    qdd = (Minv @ (-Ks @ Y[:, :nq].T - Cs @ Y[:, nq:].T + P @ force.T + fg[:, None])).T
+    qdd = np.array([accel(ti, yi, fi) for ti, yi, fi in zip(t, Y, force)])
     static = kt * (-P.T @ lm.static_state())
     z, rate = road.at(lm.layout, speed, t)
-    return ReferenceResponse(t, Y[:, :nq], Y[:, nq:], qdd, force, static, z, rate, lm, tuple(events))
+    return ReferenceResponse(t, Y[:, :nq], Y[:, nq:], qdd, force, static, z, rate, lm, tuple(events),
+                             tuple(stop_events))
+
+
+class _Suspension:
+    """The nonlinear suspension forces of every corner, as generalized forces, and their bump-stop events."""
+
+    def __init__(self, lm: LinearModel, command):
+        q0 = lm.static_state()
+        self.command = command
+        self.corners = []  # (index, corner, travel vector a, a.q0)
+        for j, c in enumerate(lm.layout.corners):
+            if c.has_wheel and (c.stops or c.damper or c.ks3 > 0 or c.semi_active):
+                a = lm._travel[c.name][0]
+                self.corners.append((j, c, a, float(a @ q0)))
+        self.events, self.labels = [], []
+        nq = lm.M.shape[0]
+        for j, c, a, x0 in self.corners:
+            if c.stops is not None:
+                for kind, limit in (("compression", -c.stops.compression), ("rebound", c.stops.rebound)):
+                    self.events.append(_located(lambda t, y, contact, a=a, x0=x0, d=limit: a @ y[:nq] - x0 - d))
+                    self.labels.append((c.name, kind))
+        self.nq = nq
+
+    def force(self, t, y) -> np.ndarray:
+        out = np.zeros(self.nq)
+        currents = None if self.command is None else np.atleast_1d(self.command(t))
+        for j, c, a, x0 in self.corners:
+            x, v = a @ y[:self.nq] - x0, a @ y[self.nq:]
+            f = -c.ks3 * x**3
+            if c.stops is not None:
+                f += c.stops.force(x, c.ks)
+            if c.damper is not None:
+                f += c.damper.force(v, c.cs) + c.cs * v  # the law replaces the linear damper inside C_s
+            if c.semi_active is not None and currents is not None:
+                f -= c.semi_active.damping(currents[j if currents.size > 1 else 0]) * v
+            out += a * f
+        return out
+
+
+def _located(function):
+    """A located, non-terminal event: the stop force is continuous, only its slope changes there."""
+    function.terminal = False
+    function.direction = 0.0
+    return function
 
 
 def _crossing(tire_argument, j, direction):

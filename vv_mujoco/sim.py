@@ -89,7 +89,8 @@ class VehicleState:
 
     Attributes are numpy arrays over the corners unless noted: ``body_disp``, ``body_vel`` (floats, CG heave),
     ``travel`` and ``travel_rate`` (suspension, + extension), ``wheel_vel``, ``body_corner_vel``
-    (``wheel_vel + travel_rate``), ``road`` and ``road_rate``.
+    (``wheel_vel + travel_rate``), ``road`` and ``road_rate``; ``q`` and ``qdot``, the coordinates of the analytic
+    twin in ``LinearModel.coordinates`` order (heave [m], pitch and roll [rad], wheel heights [m]) from equilibrium.
     """
 
     def __init__(self, plant: "_Plant", data: mujoco.MjData):
@@ -104,6 +105,14 @@ class VehicleState:
     @property
     def body_vel(self) -> float:
         return float(self._data.qvel[self._plant.heave_v])
+
+    @property
+    def q(self) -> np.ndarray:
+        return self._data.qpos[self._plant.coord_q] - self._plant.q_eq[self._plant.coord_q]
+
+    @property
+    def qdot(self) -> np.ndarray:
+        return self._data.qvel[self._plant.coord_v]
 
     @property
     def travel(self) -> np.ndarray:
@@ -142,9 +151,15 @@ class _Plant:
                                  for c in corners])
         self.wheel_v = np.array([jnt(element("wheel", c.name)).dofadr[0] if c.has_wheel else self.heave_v
                                  for c in corners])
+        coords = list(self.layout.dofs) + [element("wheel", c.name) for c in corners if c.has_wheel]
+        self.coord_q = np.array([jnt(name).qposadr[0] for name in coords])  # LinearModel.coordinates order
+        self.coord_v = np.array([jnt(name).dofadr[0] for name in coords])
         self.tendon = np.array([m.tendon(element("susp", c.name)).id if c.has_wheel else -1 for c in corners])
         self.tire_u = np.array([m.actuator(element("tire", c.name)).id for c in corners])
         self.active_u = np.array([m.actuator(element("active", c.name)).id for c in corners])
+        eh = [c for c in corners if c.semi_active is not None]
+        self.damper_u = np.array([m.actuator(element("damper_cmd", c.name)).id for c in eh], int)
+        self._eh = [(corners.index(c), c.semi_active) for c in eh]
         self.tire_damping = np.array([c.ct for c in corners])
         self.rate_gain = self.tire_damping / np.array([c.kt for c in corners])  # ctrl = z_road + (ct/kt) z_road'
         sensor = lambda name: slice(m.sensor(name).adr[0], m.sensor(name).adr[0] + m.sensor(name).dim[0])
@@ -252,6 +267,11 @@ class _Plant:
         out[~w] = q[self.wheel_v[~w] if rate else self.wheel_q[~w]] - offset - road[~w]
         return out
 
+    def added_damping(self, currents) -> np.ndarray:
+        """EH dampers: the damping ``gamma I`` [N s/m] for command currents [A] per corner, I in ``[0, i_max]``."""
+        currents = np.broadcast_to(np.asarray(currents, dtype=float), (self.nc,))
+        return np.array([eh.damping(currents[j]) for j, eh in self._eh])
+
     def tire_damper(self, qvel, road_rate) -> np.ndarray:
         """Contact mode: the tire damper force ``ct (z_road' - z_wheel')`` [N], the tire actuators' controls."""
         return self.tire_damping * (road_rate - qvel[self.wheel_v])
@@ -322,7 +342,7 @@ class Simulator:
             ctrl[:, plant.tire_u] = z + plant.rate_gain * rate
         return ctrl
 
-    def run(self, duration: float, controller=None) -> Trajectory:
+    def run(self, duration: float, controller=None, *, command=None) -> Trajectory:
         """Simulate ``duration`` seconds from static equilibrium.
 
         Parameters
@@ -333,6 +353,10 @@ class Simulator:
             ``controller(t, state) -> forces`` with ``state`` a :class:`VehicleState` and ``forces`` the active
             suspension forces [N] per corner (+ extends the suspension). None runs the passive vehicle open loop
             in one ``mujoco.rollout`` call.
+        command : callable, optional
+            ``command(t, state) -> currents`` [A] per corner for the corners' EH semi-active dampers
+            (:class:`~vv_mujoco.elements.SemiActiveDamper`); each adds ``gamma I`` damping, I clipped to
+            ``[0, i_max]``. Corners without one ignore their entry.
 
         Raises
         ------
@@ -342,17 +366,17 @@ class Simulator:
         nstep = self._nstep(duration)
         z, rate = self.road_inputs(self.plant, self.road, nstep)
         ctrl = self._controls(self.plant, z, rate)
-        if controller is None and self.tire == "contact":
+        if controller is None and (self.tire == "contact" or command is not None):
             zero = np.zeros(self.plant.nc)
-            controller = lambda t, state: zero  # noqa: E731 - the road writes need the stepping loop
+            controller = lambda t, state: zero  # noqa: E731 - road writes and commands need the stepping loop
         if controller is None:
             states, sensors = self._rollout([self.plant.model], [self.plant.initial_state], ctrl[None], 1)
             states, sensors = states[0], sensors[0]
         else:
-            states, sensors = self._closed_loop(ctrl, z, rate, controller)
+            states, sensors = self._closed_loop(ctrl, z, rate, controller, command)
         return self._trajectory(self.plant, self.road, states, sensors, nstep)
 
-    def _closed_loop(self, ctrl, z, rate, controller):
+    def _closed_loop(self, ctrl, z, rate, controller, command=None):
         """Python stepping loop: ``mj_step1``, the controller on the current state, ``mj_step2``."""
         plant, m, d = self.plant, self.plant.model, self.data
         nstep = ctrl.shape[0]
@@ -375,6 +399,8 @@ class Simulator:
             if contact:
                 d.ctrl[plant.tire_u] = plant.tire_damper(d.qvel, rate[k])
             d.ctrl[plant.active_u] = controller(d.time, state)
+            if command is not None:
+                d.ctrl[plant.damper_u] = plant.added_damping(command(d.time, state))
             mujoco.mj_step2(m, d)
             mujoco.mj_getState(m, d, states[k], _STATE)
             sensors[k] = d.sensordata

@@ -8,6 +8,7 @@ acceptance bars and ``vv-mujoco validate`` prints as a table:
 * :func:`check_frf`: steady sine dwells simulated in one batched rollout vs :meth:`LinearModel.frf`.
 * :func:`check_bump`: a cosine bump vs :func:`~vv_mujoco.reference.reference_response` (solve_ivp).
 * :func:`check_random_road`: RMS over a random ISO 8608 road vs :meth:`LinearModel.rms`.
+* :func:`check_nonlinear`: any road, nonlinear elements and EH commands vs the solve_ivp reference (RMS and peak).
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ from .roads import CosineBump, Profile, RoadPSD, Sine, sampled, welch_psd
 from .sim import Simulator
 
 __all__ = ["check_static", "check_eigenvalues", "check_frf", "check_bump", "check_separation",
-           "check_contact_static", "check_random_road", "check_road_psd", "frf_outputs", "validation_table"]
+           "check_contact_static", "check_random_road", "check_road_psd", "check_nonlinear", "frf_outputs",
+           "validation_table"]
 
 
 def check_static(vehicle) -> dict:
@@ -155,6 +157,27 @@ def check_bump(vehicle, *, height: float = 0.05, length: float = 1.0, speed: flo
         errors[name] = float(np.abs(trajectory.output(name) - ref).max() / np.abs(ref).max())
     airborne = {c: float((~trajectory.in_contact[:, j]).mean() * duration) for j, c in enumerate(trajectory.corners)}
     return {"max_error_over_peak": errors, "airborne_time": airborne, "reference_events": reference.contact_events}
+
+
+def check_nonlinear(vehicle, road, speed, duration: float, *, command=None, timestep: float = DEFAULT_TIMESTEP,
+                    outputs=None) -> dict:
+    """MuJoCo vs the solve_ivp reference for a vehicle with nonlinear elements over ``road``.
+
+    ``command(t) -> currents`` [A] drives the EH dampers open loop in both. Returns, per output (default: body
+    acceleration, travel and tire force per corner), ``rms_error`` = RMS(sim - ref) / RMS(ref) and ``peak_error`` =
+    max|sim| / max|ref| - 1, with the reference's contact and bump-stop events.
+    """
+    sim = Simulator(vehicle, road, speed, timestep=timestep)
+    trajectory = sim.run(duration, command=None if command is None else (lambda t, state: command(t)))
+    reference = reference_response(vehicle, road, speed, trajectory.t, command=command)
+    names = outputs or ["body_accel"] + [element(base, c) for c in trajectory.corners
+                                         for base in ("suspension_travel", "tire_force")]
+    errors = {}
+    for name in names:
+        ref, got = reference.output(name), trajectory.output(name)
+        errors[name] = {"rms_error": float(np.sqrt(np.mean((got - ref) ** 2) / np.mean(ref**2))),
+                        "peak_error": float(np.abs(got).max() / np.abs(ref).max() - 1.0)}
+    return {"errors": errors, "contact_events": reference.contact_events, "stop_events": reference.stop_events}
 
 
 def check_separation(vehicle, *, height: float = 0.10, length: float = 0.5, speed: float = 15.0,

@@ -39,8 +39,10 @@
   </tendon>
   <actuator>
     <general name="active_front" class="active" tendon="susp_front"/>
+    <general name="damper_cmd_front" class="damper_cmd" tendon="susp_front"/>
     <general name="tire_front" class="road_element" joint="wheel_front"/>
     <general name="active_rear" class="active" tendon="susp_rear"/>
+    <general name="damper_cmd_rear" class="damper_cmd" tendon="susp_rear"/>
     <general name="tire_rear" class="road_element" joint="wheel_rear"/>
   </actuator>
   <sensor>

@@ -74,12 +74,16 @@
   </tendon>
   <actuator>
     <general name="active_fl" class="active" tendon="susp_fl"/>
+    <general name="damper_cmd_fl" class="damper_cmd" tendon="susp_fl"/>
     <general name="tire_fl" class="road_element" joint="wheel_fl"/>
     <general name="active_fr" class="active" tendon="susp_fr"/>
+    <general name="damper_cmd_fr" class="damper_cmd" tendon="susp_fr"/>
     <general name="tire_fr" class="road_element" joint="wheel_fr"/>
     <general name="active_rl" class="active" tendon="susp_rl"/>
+    <general name="damper_cmd_rl" class="damper_cmd" tendon="susp_rl"/>
     <general name="tire_rl" class="road_element" joint="wheel_rl"/>
     <general name="active_rr" class="active" tendon="susp_rr"/>
+    <general name="damper_cmd_rr" class="damper_cmd" tendon="susp_rr"/>
     <general name="tire_rr" class="road_element" joint="wheel_rr"/>
   </actuator>
   <sensor>

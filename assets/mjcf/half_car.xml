@@ -45,8 +45,10 @@
   </tendon>
   <actuator>
     <general name="active_left" class="active" tendon="susp_left"/>
+    <general name="damper_cmd_left" class="damper_cmd" tendon="susp_left"/>
     <general name="tire_left" class="road_element" joint="wheel_left"/>
     <general name="active_right" class="active" tendon="susp_right"/>
+    <general name="damper_cmd_right" class="damper_cmd" tendon="susp_right"/>
     <general name="tire_right" class="road_element" joint="wheel_right"/>
   </actuator>
   <sensor>

@@ -26,6 +26,7 @@
   </tendon>
   <actuator>
     <general name="active" class="active" tendon="susp"/>
+    <general name="damper_cmd" class="damper_cmd" tendon="susp"/>
     <general name="tire" class="road_element" joint="wheel"/>
   </actuator>
   <sensor>

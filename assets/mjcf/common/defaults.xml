@@ -25,6 +25,11 @@
     <default class="active">
       <general gainprm="1" ctrllimited="false"/>
     </default>
+    <!-- Commanded extra damping on the suspension: force = -ctrl x travel rate [N], ctrl in N s/m (semi-active
+         dampers and damping-command environments); zero unless commanded. -->
+    <default class="damper_cmd">
+      <general gaintype="affine" gainprm="0 0 -1" ctrllimited="false"/>
+    </default>
     <!-- Unilateral road element: force = k (ctrl - q) - c q' >= 0, ctrl = road height + (c/k) road rate. -->
     <default class="road_element">
       <general biastype="affine" ctrllimited="false" forcelimited="true" forcerange="0 1e12"/>

@@ -1,0 +1,109 @@
+"""Nonlinear suspension elements in MuJoCo against the independent solve_ivp reference (acceptance bars of the
+nonlinearity/separation issue: 1 % RMS error and 2 % peak error on representative inputs)."""
+
+import numpy as np
+import pytest
+
+import vv_mujoco as vv
+from vv_mujoco import validate
+from vv_mujoco.elements import BumpStops, Damper, SemiActiveDamper
+
+BASE = dict(ms=375.0, mu=45.0, ks=20e3, cs=1.5e3, kt=200e3)
+ELEMENTS = {
+    "linear_stops": dict(stops=BumpStops(compression=0.04, rebound=0.04, k=200e3)),
+    "progressive_stops": dict(stops=BumpStops(compression=0.04, rebound=0.05, k=100e3, k_rebound=150e3, k3=2e7)),
+    "progressive_spring": dict(ks3=2e6),
+    "asymmetric_damper": dict(damper=Damper(rebound_share=0.7)),
+    "digressive_damper": dict(damper=Damper(rebound_share=0.7, knee=0.15, knee_ratio=0.35)),
+    "quadratic_damper": dict(cs=800.0, damper=Damper(quadratic=2500.0)),
+    "eh_semi_active": dict(cs=600.0, semi_active=SemiActiveDamper(gamma=1500.0, i_max=2.0)),
+    "everything": dict(ks3=1e6, stops=BumpStops(compression=0.04, rebound=0.04, k=200e3, k3=1e7),
+                       damper=Damper(rebound_share=0.7, knee=0.3, knee_ratio=0.4, quadratic=100.0)),
+}
+
+
+def _current(t):
+    """An open-loop EH command [A] sweeping the full range at 3 Hz."""
+    return 1.0 + np.sin(2 * np.pi * 3.0 * t)
+
+
+def _smooth_class_d(seed=5, n_min=0.05, n_max=1.5, count=24):
+    """A class D road by random-phase synthesis, kept smooth (a sum of sines, not a sampled profile) so that both
+    sides see the same road between samples: amplitudes sqrt(2 Gd(n) dn) over [n_min, n_max] cycle/m."""
+    psd = vv.RoadPSD.iso8608("D")
+    n = np.linspace(n_min, n_max, count)
+    dn = n[1] - n[0]
+    phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, count)
+    return vv.roads.compose(*[vv.roads.Sine(float(np.sqrt(2 * psd.psd(ni) * dn)), 1.0 / ni, float(p))
+                              for ni, p in zip(n, phase)])
+
+
+INPUTS = {
+    "bump_into_stops": (vv.roads.CosineBump(0.08, 1.0, start=2.0), 10.0, 1.5),
+    "class_D_road": (_smooth_class_d(), 20.0, 2.0),
+    "harmonic_sweep": (vv.roads.SweptSine(0.02, 0.05, 1.0, 80.0), 16.0, 2.5),
+}
+CASES = [(element, "bump_into_stops") for element in ELEMENTS] + [
+    (element, road) for element in ("linear_stops", "digressive_damper", "eh_semi_active", "everything")
+    for road in ("class_D_road", "harmonic_sweep")]
+
+
+def _car(name):
+    return vv.QuarterCar(**{**BASE, **ELEMENTS[name]})
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("element, road", CASES)
+def test_element_matches_the_independent_reference(element, road):
+    """Asserts body acceleration, suspension travel and tire force within 1 % RMS error and 2 % peak error of
+    solve_ivp: every element on a bump that reaches the stops, and the stops, the digressive damper, the commanded
+    EH damper and all elements together on a class D road and on a harmonic sweep."""
+    profile, speed, duration = INPUTS[road]
+    command = _current if element == "eh_semi_active" else None
+    result = validate.check_nonlinear(_car(element), profile, speed, duration, command=command)
+    for output, error in result["errors"].items():
+        assert error["rms_error"] < 1e-2, (output, error)
+        assert abs(error["peak_error"]) < 2e-2, (output, error)
+
+
+def test_bump_reaches_both_stops():
+    """Asserts the representative bump engages the compression and the rebound stop in the reference."""
+    profile, speed, duration = INPUTS["bump_into_stops"]
+    result = validate.check_nonlinear(_car("linear_stops"), profile, speed, duration)
+    kinds = {kind for _, _, kind in result["stop_events"]}
+    assert kinds == {"compression", "rebound"}
+
+
+def test_damper_law_is_the_documented_piecewise_law():
+    """Asserts MuJoCo's clamped-actuator damper reproduces the law's values at bound/rebound speeds on either side
+    of the knee: 30/70 split, 0.15 m/s knee, 0.35 slope ratio, against hand-computed forces."""
+    import mujoco
+    car = _car("digressive_damper")
+    model = vv.build_model(car)
+    data = mujoco.MjData(model)
+    cb, cr = 0.6 * 1500.0, 1.4 * 1500.0
+    expected = {-0.5: cb * (0.15 + 0.35 * 0.35), -0.1: cb * 0.1, 0.1: -cr * 0.1, 0.5: -cr * (0.15 + 0.35 * 0.35)}
+    names = [model.actuator(i).name for i in range(model.nu) if model.actuator(i).name.startswith("damper_")
+             and model.actuator(i).name != "damper_cmd"]
+    for v, force in expected.items():
+        data.qvel[:] = [v, 0.0]
+        mujoco.mj_forward(model, data)
+        assert sum(data.actuator_force[model.actuator(n).id] for n in names) == pytest.approx(force, rel=1e-12)
+
+
+@pytest.mark.parametrize("field, value, match", [
+    ("stops", BumpStops(compression=0.05, rebound=0.3, k=2e5), r"rebound must be in \(0, 0.18"),
+    ("stops", BumpStops(compression=0.05, rebound=0.05, k=1e4), r"k must be >= the suspension stiffness"),
+])
+def test_bad_elements_raise_naming_the_field(field, value, match):
+    """Asserts a rebound stop beyond the static sag and a stop softer than the spring raise clear errors."""
+    with pytest.raises(vv.ParameterError, match=match):
+        vv.Simulator(vv.QuarterCar(**{**BASE, field: value}), vv.roads.CosineBump(0.05, 1.0), 10.0)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(rebound_share=1.2), "rebound_share"), (dict(knee=-1.0), "knee"), (dict(knee_ratio=-0.5), "knee_ratio"),
+])
+def test_bad_damper_laws_raise(kwargs, match):
+    with pytest.raises(vv.ParameterError, match=match):
+        Damper(**kwargs)

@@ -1,0 +1,79 @@
+"""Tire-road separation (Jazar & Marzbani 2024, ch. 14): the analytic limit, the simulated onset, repeated
+separation under a harmonic road vs solve_ivp, and the tire-force identity that holds for any suspension."""
+
+import mujoco
+import numpy as np
+import pytest
+
+import vv_mujoco as vv
+from vv_mujoco.elements import BumpStops, Damper
+from vv_mujoco.reference import reference_response
+from vv_mujoco.separation import separation_onset
+
+CAR = vv.presets.passenger_quarter_car()
+
+
+def test_separation_limit_is_the_static_load_over_the_tire_deflection_frf():
+    """Asserts Y_sep(f) = (ms + mu) g / (kt |H_td|) with H_td from the closed-form quarter-car transfer function
+    (refs control.md 4.1 and 5.1), to 1e-12."""
+    f = np.geomspace(0.5, 30.0, 40)
+    ms, mu, ks, cs, kt = CAR.ms, CAR.mu, CAR.ks, CAR.cs, CAR.kt
+    s = 2j * np.pi * f
+    delta = ms * mu * s**4 + cs * (ms + mu) * s**3 + (ks * (ms + mu) + kt * ms) * s**2 + cs * kt * s + ks * kt
+    h_td = -(s**2 * (ms * mu * s**2 + cs * (ms + mu) * s + ks * (ms + mu))) / delta
+    expected = (ms + mu) * vv.params.GRAVITY / (kt * np.abs(h_td))
+    np.testing.assert_allclose(vv.LinearModel(CAR).separation_limit(f), expected, rtol=1e-12)
+
+
+@pytest.mark.slow
+def test_simulated_onset_matches_the_analytic_limit():
+    """Asserts the smallest amplitude whose steady harmonic response lifts the wheel (0.5 % amplitude grid) lies
+    within 2 % of Y_sep(f) at 10 frequencies from 1 to 25 Hz."""
+    result = separation_onset(CAR, np.geomspace(1.0, 25.0, 10))
+    assert np.all(np.abs(result["ratio"] - 1.0) <= 2e-2), result["ratio"]
+
+
+@pytest.mark.parametrize("ratio", [1.3, 2.0])
+def test_repeated_harmonic_separation_matches_the_reference(ratio):
+    """Asserts, at wheel hop and 1.3 and 2 times the separation limit, the airborne time and peak lift over the
+    last second within 2 % of solve_ivp (contact loss and landing as events)."""
+    f = np.sqrt(CAR.kt / CAR.mu) / (2 * np.pi)
+    road = vv.roads.Sine(float(ratio * vv.LinearModel(CAR).separation_limit([f])[0]), 20.0 / f)
+    trajectory = vv.Simulator(CAR, road, 20.0).run(3.0)
+    reference = reference_response(CAR, road, 20.0, trajectory.t)
+    window = trajectory.t >= 2.0
+    air = (~trajectory.in_contact[window, 0]).sum() * (trajectory.t[1] - trajectory.t[0])
+    events = np.array([t for t, _, _ in reference.contact_events])
+    kinds = [k for _, _, k in reference.contact_events]
+    ref_air = sum(min(max(b, 2.0), 3.0) - min(max(a, 2.0), 3.0) for a, b, k in zip(events, list(events[1:]) + [3.0],
+                                                                                       kinds) if k == "lift-off")
+    deflection = trajectory.static_tire_force[0] / CAR.kt
+    lift = (trajectory.wheel_disp[window, 0] - trajectory.road[window, 0]).max() - deflection
+    ref_lift = (reference.output("wheel_disp") - reference.road[:, 0])[window].max() - deflection
+    assert ref_air > 0.1
+    assert air == pytest.approx(ref_air, rel=2e-2)
+    assert lift == pytest.approx(ref_lift, rel=2e-2)
+
+
+def test_tire_force_identity_holds_for_any_suspension():
+    """Asserts, with stops, an asymmetric digressive damper, a random active force and a bump that throws the
+    wheel, F_tire = ms (zs'' + g) + mu (zu'' + g) at every step to 1e-6 of the static load, and that contact is
+    lost exactly when ms zs'' + mu zu'' < -(ms + mu) g (accelerations of each step from the recorded positions).
+
+    Run with MuJoCo's Euler integrator: implicitfast's implicit update of the suspension damper is not exactly
+    internal, and the step's sum misses the identity by up to 0.55 % of the tire force (117 N at 21 kN here)."""
+    car = vv.QuarterCar(375.0, 45.0, 20e3, 1.5e3, 200e3, stops=BumpStops(0.04, 0.04, 150e3),
+                        damper=Damper(rebound_share=0.7, knee=0.2, knee_ratio=0.4))
+    rng = np.random.default_rng(0)
+    pushes = rng.uniform(-800.0, 800.0, 10000)
+    sim = vv.Simulator(car, vv.roads.CosineBump(0.1, 0.5, start=2.0), 15.0)
+    sim.plant.model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    trajectory = sim.run(1.0, controller=lambda t, state: pushes[int(round(t / sim.timestep))])
+    dt, g = sim.timestep, vv.params.GRAVITY
+    accel = lambda x: (x[2:] - 2 * x[1:-1] + x[:-2]) / dt**2  # noqa: E731 - step k's acceleration
+    total = car.ms * (accel(trajectory.body_disp) + g) + car.mu * (accel(trajectory.wheel_disp[:, 0]) + g)
+    load = trajectory.static_tire_force[0]
+    np.testing.assert_allclose(trajectory.tire_force[1:-1, 0], total, atol=1e-6 * load)
+    assert (~trajectory.in_contact).any()
+    clear = np.abs(total) > 1e-6 * load
+    np.testing.assert_array_equal(trajectory.in_contact[1:-1, 0][clear], total[clear] > 0)

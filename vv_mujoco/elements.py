@@ -1,0 +1,173 @@
+"""Nonlinear suspension elements: bump stops, a nonlinear damper law and a semi-active (EH) damper.
+
+Each element is a frozen dataclass attached to a :class:`~vv_mujoco.params.Corner` (or a
+:class:`~vv_mujoco.params.QuarterCar`); the defaults (None) keep the linear model. The analytic twin
+(:class:`~vv_mujoco.linear.LinearModel`) is the linearization about static equilibrium, which these elements leave
+unchanged: stops are off at rest, and the damper law's mean low-speed coefficient is the corner's ``cs``.
+
+Travel ``x`` is the suspension travel from static equilibrium, positive in extension (rebound); the element forces
+below act along the suspension, positive when they push the body up and the wheel down.
+
+Which laws run natively in MuJoCo (so batched ``mujoco.rollout`` runs keep them), see :mod:`vv_mujoco.mjcf`:
+stops are dead-band tendon springs with polynomial stiffness, the damper law is a set of force-clamped affine
+actuators, the quadratic term is tendon polynomial damping, and the EH damper's command drives an actuator whose
+gain is proportional to the travel rate. All of them are native.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import ParameterError, in_range, nonnegative, positive
+
+__all__ = ["BumpStops", "Damper", "SemiActiveDamper"]
+
+
+@dataclass(frozen=True)
+class BumpStops:
+    """Compression and rebound stops at the ends of the suspension travel (Jazar & Marzbani 2024, eq. 3.3).
+
+    Beyond a limit the force-deflection slope is ``k`` instead of ``ks`` (force continuous at the limit), plus an
+    optional progressive cubic term:
+
+    .. math::  F_{stop}(x) = -(k - k_s)(x - d) - k_3 (x - d)^3 \\quad \\text{beyond the limit } d,
+
+    with ``d = -compression`` on the compression side (x < d) and ``d = rebound`` on the rebound side (x > d).
+
+    Parameters
+    ----------
+    compression : float
+        Travel from static equilibrium to the compression stop [m], > 0.
+    rebound : float
+        Travel from static equilibrium to the rebound stop [m], > 0, at most the static spring compression (a rebound
+        limit beyond the spring's free length lies inside the static sag).
+    k : float
+        Slope beyond the compression limit [N/m] (the book's ``k_r``), >= the corner's ``ks``.
+    k_rebound : float, optional
+        Slope beyond the rebound limit [N/m], >= ``ks`` (default ``k``).
+    k3 : float
+        Progressive cubic coefficient beyond either limit [N/m^3], >= 0 (default 0).
+    """
+
+    compression: float
+    rebound: float
+    k: float
+    k_rebound: float | None = None
+    k3: float = 0.0
+
+    def __post_init__(self):
+        for name, check, unit in (("compression", positive, "m"), ("rebound", positive, "m"), ("k", positive, "N/m"),
+                                  ("k3", nonnegative, "N/m^3")):
+            object.__setattr__(self, name, check(name, getattr(self, name), unit))
+        rebound_k = self.k if self.k_rebound is None else positive("k_rebound", self.k_rebound, "N/m")
+        object.__setattr__(self, "k_rebound", rebound_k)
+
+    def check(self, ks: float, sag: float = math.inf) -> None:
+        """Raise unless both slopes are at least ``ks`` [N/m] and the rebound limit lies within the static spring
+        compression ``sag`` [m]."""
+        for name in ("k", "k_rebound"):
+            if getattr(self, name) < ks:
+                raise ParameterError(f"BumpStops.{name} must be >= the suspension stiffness ks = {ks:.6g} N/m "
+                                     f"(the slope beyond the limit replaces ks), got {getattr(self, name):.6g} N/m")
+        if self.rebound > sag:
+            raise ParameterError(f"BumpStops.rebound must be in (0, {sag:.6g}] m, the static spring compression "
+                                 f"(a larger limit lies beyond the spring's free length), got {self.rebound:.6g} m")
+
+    def scaled(self, factor: float) -> "BumpStops":
+        """These stops with the stiffnesses multiplied by ``factor`` (limits unchanged)."""
+        return BumpStops(self.compression, self.rebound, self.k * factor, self.k_rebound * factor, self.k3 * factor)
+
+    def force(self, x, ks: float):
+        """The stop force [N] at travel ``x`` [m] from equilibrium, on top of the linear spring ``ks`` [N/m]."""
+        x = np.asarray(x, dtype=float)
+        under = np.minimum(x + self.compression, 0.0)
+        over = np.maximum(x - self.rebound, 0.0)
+        return -(self.k - ks) * under - (self.k_rebound - ks) * over - self.k3 * (under**3 + over**3)
+
+
+@dataclass(frozen=True)
+class Damper:
+    """A nonlinear damper law about the corner's mean coefficient ``cs`` [N s/m].
+
+    With ``v`` the travel rate [m/s] (+ extension, rebound), ``c = 2 r cs`` in rebound and ``2 (1 - r) cs`` in bound
+    (compression), ``r`` = ``rebound_share``. Below the knee speed ``vk`` the force is ``-c v``; beyond it the slope is
+    ``knee_ratio`` times smaller or larger (digressive below 1, progressive above 1). A quadratic term adds
+    ``-b v |v|`` (power law with s = 2):
+
+    .. math::  F_d(v) = -c\\,[\\rho v + (1 - \\rho)\\,\\mathrm{sat}(v, v_k)] - b v |v|
+
+    Parameters
+    ----------
+    rebound_share : float
+        Share of the damping in rebound, ``r`` in (0, 1) (default 0.5, symmetric; 0.7 is the typical 30/70
+        bound/rebound split, range 0.5-0.8).
+    knee : float
+        Knee speed ``vk`` [m/s], > 0 (default inf: no knee).
+    knee_ratio : float
+        Slope beyond the knee over the slope below it, ``rho`` >= 0 (default 1).
+    quadratic : float
+        Quadratic coefficient ``b`` [N s^2/m^2], >= 0 (default 0).
+    """
+
+    rebound_share: float = 0.5
+    knee: float = math.inf
+    knee_ratio: float = 1.0
+    quadratic: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "rebound_share", in_range("rebound_share", self.rebound_share, 0.0, 1.0,
+                                                           closed=False))
+        if not (isinstance(self.knee, (int, float)) and self.knee > 0):
+            raise ParameterError(f"knee must be a knee speed > 0 m/s (inf for none), got {self.knee!r}")
+        object.__setattr__(self, "knee", float(self.knee))
+        object.__setattr__(self, "knee_ratio", nonnegative("knee_ratio", self.knee_ratio))
+        object.__setattr__(self, "quadratic", nonnegative("quadratic", self.quadratic, "N s^2/m^2"))
+
+    def coefficients(self, cs: float) -> tuple[float, float]:
+        """Low-speed (bound, rebound) coefficients [N s/m] for the mean coefficient ``cs``."""
+        return 2.0 * (1.0 - self.rebound_share) * cs, 2.0 * self.rebound_share * cs
+
+    def scaled(self, factor: float) -> "Damper":
+        """This law with its quadratic coefficient multiplied by ``factor`` (``cs`` scales with the corner)."""
+        return Damper(self.rebound_share, self.knee, self.knee_ratio, self.quadratic * factor)
+
+    def force(self, v, cs: float):
+        """Damper force [N] at travel rate ``v`` [m/s] for the mean coefficient ``cs`` [N s/m]."""
+        v = np.asarray(v, dtype=float)
+        bound, rebound = self.coefficients(cs)
+        c = np.where(v > 0.0, rebound, bound)
+        low = np.clip(v, -self.knee, self.knee)
+        return -c * (self.knee_ratio * v + (1.0 - self.knee_ratio) * low) - self.quadratic * v * np.abs(v)
+
+
+@dataclass(frozen=True)
+class SemiActiveDamper:
+    """An electrohydraulic (EH) semi-active damper (Jazar & Marzbani 2024, eqs. 2.38-2.39).
+
+    The command current ``I`` [A] in ``[0, i_max]`` adds damping on top of the corner's passive damper, which plays
+    ``c0`` (the command-off damping): ``c(I) = c0 + gamma I``, so the added force is ``-gamma I v``.
+
+    Parameters
+    ----------
+    gamma : float
+        Gain from command current to damping [N s/m per A], > 0.
+    i_max : float
+        Largest command current [A], > 0.
+    """
+
+    gamma: float
+    i_max: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "gamma", positive("gamma", self.gamma, "N s/(m A)"))
+        object.__setattr__(self, "i_max", positive("i_max", self.i_max, "A"))
+
+    def scaled(self, factor: float) -> "SemiActiveDamper":
+        return SemiActiveDamper(self.gamma * factor, self.i_max)
+
+    def damping(self, current):
+        """Added damping [N s/m] for a command current [A], clipped to ``[0, i_max]``."""
+        return self.gamma * np.clip(current, 0.0, self.i_max)
