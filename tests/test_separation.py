@@ -77,3 +77,26 @@ def test_tire_force_identity_holds_for_any_suspension():
     assert (~trajectory.in_contact).any()
     clear = np.abs(total) > 1e-6 * load
     np.testing.assert_array_equal(trajectory.in_contact[1:-1, 0][clear], total[clear] > 0)
+
+
+@pytest.mark.parametrize("name", ["bicycle", "half", "full"])
+def test_which_wheel_lifts_and_when_matches_the_reference(name):
+    """Asserts a 10 cm x 0.5 m bump at 15 m/s under the left (or only) track: the same sequence of lift-offs and
+    landings per wheel as solve_ivp, each within 0.5 ms, and each wheel's airborne time within 2 %."""
+    car = {"bicycle": vv.presets.jazar_bicycle_car(), "half": vv.presets.jazar_half_car(),
+           "full": vv.presets.jazar_full_car()}[name]
+    bump = vv.roads.CosineBump(0.1, 0.5, start=2.0)
+    road = bump if name == "bicycle" else (bump, lambda x: 0.0 * np.asarray(x))
+    trajectory = vv.Simulator(car, road, 15.0).run(1.5)
+    reference = reference_response(car, road, 15.0, trajectory.t)
+    simulated, expected = trajectory.contact_events, reference.contact_events
+    assert len(expected) >= 4
+    assert [e[1:] for e in simulated] == [e[1:] for e in expected]
+    for (t_sim, corner, kind), (t_ref, _, _) in zip(simulated, expected):
+        assert abs(t_sim - t_ref) < 5e-4, (corner, kind, t_sim, t_ref)
+    for corner in trajectory.corners:
+        times = [t for t, c, _ in expected if c == corner]
+        ref_air = sum(b - a for a, b in zip(times[::2], times[1::2]))
+        if ref_air:
+            air = (~trajectory.in_contact[:, trajectory.corners.index(corner)]).sum() * (trajectory.t[1] - trajectory.t[0])
+            assert air == pytest.approx(ref_air, rel=2e-2), corner

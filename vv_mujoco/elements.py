@@ -23,7 +23,8 @@ import numpy as np
 
 from ._checks import ParameterError, in_range, nonnegative, positive
 
-__all__ = ["BumpStops", "Damper", "SemiActiveDamper"]
+__all__ = ["BumpStops", "Damper", "SemiActiveDamper", "damper_force", "hysteresis_loop", "loop_energy",
+           "plot_hysteresis"]
 
 
 @dataclass(frozen=True)
@@ -171,3 +172,45 @@ class SemiActiveDamper:
     def damping(self, current):
         """Added damping [N s/m] for a command current [A], clipped to ``[0, i_max]``."""
         return self.gamma * np.clip(current, 0.0, self.i_max)
+
+
+def damper_force(corner, v, current=0.0):
+    """Total damper force [N] of a corner (:class:`~vv_mujoco.params.Corner` or ``QuarterCar``) at travel rate ``v``
+    [m/s]: its damper law (or ``-cs v``) plus an EH damper's ``-gamma I v`` at command ``current`` [A]."""
+    v = np.asarray(v, dtype=float)
+    force = corner.damper.force(v, corner.cs) if corner.damper is not None else -corner.cs * v
+    if corner.semi_active is not None:
+        force = force - corner.semi_active.damping(current) * v
+    return force
+
+
+def hysteresis_loop(corner, amplitude: float, frequency: float, *, current=0.0, points: int = 721):
+    """Force-deflection loop of a corner's damper under harmonic travel (Jazar & Marzbani 2024, ch. 2.3).
+
+    Travel ``x = A sin(omega t)`` over one period; returns ``(x, force)`` [m, N] with the force of
+    :func:`damper_force` at ``v = A omega cos(omega t)``. For a linear damper the loop is the ellipse of eq. 2.36.
+    """
+    amplitude, frequency = positive("amplitude", amplitude, "m"), positive("frequency", frequency, "Hz")
+    omega = 2 * np.pi * frequency
+    phase = np.linspace(0.0, 2 * np.pi, points)
+    return amplitude * np.sin(phase), damper_force(corner, amplitude * omega * np.cos(phase), current)
+
+
+def loop_energy(x, force) -> float:
+    """Energy dissipated over a closed loop [J], ``-closed integral of f dx`` (eq. 4.13: ``pi c omega A^2`` for a
+    linear damper), by the trapezoidal rule."""
+    x, force = np.asarray(x, dtype=float), np.asarray(force, dtype=float)
+    return float(-np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(x)))
+
+
+def plot_hysteresis(corner, amplitude: float, frequencies, *, current=0.0, ax=None):
+    """Plot the damper's force-deflection loops at several frequencies [Hz] (matplotlib, optional dependency)."""
+    import matplotlib.pyplot as plt
+
+    ax = ax or plt.figure(figsize=(5, 4)).gca()
+    for f in np.atleast_1d(frequencies):
+        x, force = hysteresis_loop(corner, amplitude, float(f), current=current)
+        ax.plot(1e3 * x, force, label=f"{f:g} Hz, {loop_energy(x, force):.3g} J/cycle")
+    ax.set(xlabel="travel [mm] (+ extension)", ylabel="damper force [N]", title="damper hysteresis loops")
+    ax.legend()
+    return ax

@@ -26,6 +26,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ._road_input import RoadInput, Speed
+from .elements import damper_force
 from .linear import LinearModel
 
 __all__ = ["reference_response", "ReferenceResponse"]
@@ -170,10 +171,8 @@ class _Suspension:
             f = -c.ks3 * x**3
             if c.stops is not None:
                 f += c.stops.force(x, c.ks)
-            if c.damper is not None:
-                f += c.damper.force(v, c.cs) + c.cs * v  # the law replaces the linear damper inside C_s
-            if c.semi_active is not None and currents is not None:
-                f -= c.semi_active.damping(currents[j if currents.size > 1 else 0]) * v
+            current = 0.0 if currents is None else currents[j if currents.size > 1 else 0]
+            f += damper_force(c, v, current) + c.cs * v  # the law replaces the linear damper inside C_s
             out += a * f
         return out
 

@@ -83,6 +83,16 @@ class Trajectory:
         raise ParameterError(f"output {name!r} is not recorded; recorded: body_disp, body_vel, body_accel, pitch, "
                              f"pitch_accel, roll, roll_accel, wheel_disp/suspension_travel/tire_force per corner")
 
+    @property
+    def contact_events(self) -> tuple:
+        """Contact-loss and landing events ``(t, corner, "lift-off" | "landing")``, in time order; ``t`` [s] is the
+        first record of the new state (resolution: one timestep)."""
+        change = np.diff(self.in_contact.astype(np.int8), axis=0)
+        k, j = np.nonzero(change)
+        events = [(float(self.t[i + 1]), self.corners[c], "landing" if change[i, c] > 0 else "lift-off")
+                  for i, c in zip(k, j)]
+        return tuple(sorted(events))
+
 
 class VehicleState:
     """What a controller sees at time t: a read-only view of the simulation state (SI units, from equilibrium).
