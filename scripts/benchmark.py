@@ -1,10 +1,17 @@
 """Throughput benchmark: Simulator.run vs a bare mj_step loop of the same model, batched vs single-thread rollout,
-and the contact (hfield) tire against the point tire.
+the contact (hfield) tire against the point tire, and the Gymnasium environments.
 
 Every figure is a ratio against a baseline measured in the same process (these machines are noisy); absolute steps/s
 are recorded beside them. Results go to ``results/benchmark.json`` (or ``--out``).
 
-    python scripts/benchmark.py [--seconds 20] [--batch 32] [--out results/benchmark.json]
+    python scripts/benchmark.py [--seconds 20] [--batch 32] [--out results/benchmark.json] [--envs-only]
+
+Environment section (``envs``): ``gymnasium.utils.performance.benchmark_step`` on ``gymnasium.make(id)`` (wrappers,
+``action_space.sample()`` and resets included) for the quarter and full car active envs at 100 Hz control with
+1 kHz physics, beside a bare loop of the same compiled model at the same frame skip (``mj_step`` with the tire
+controls written every physics step, and ``mj_step(m, d, nstep=10)`` without them), and the two ways to advance one
+control period that the environment could use (a persistent ``mujoco.rollout.Rollout`` call vs a Python loop of
+ctrl writes and ``mj_step``).
 """
 
 from __future__ import annotations
@@ -76,21 +83,129 @@ def bench_vehicle(name: str, vehicle, seconds: float, batch: int) -> dict:
     }
 
 
+def _per_second(fn, count: int, repeats: int = 3) -> float:
+    return count / _best_of(fn, repeats)
+
+
+def bench_env(env_id: str, seconds: float) -> dict:
+    """Env steps/s of one registered environment and of bare loops of the same model at the same frame skip."""
+    import gymnasium as gym
+    import mujoco.rollout
+    from gymnasium.utils.performance import benchmark_step
+
+    env = gym.make(env_id)
+    base = env.unwrapped
+    m, fs = base.model, base.frame_skip
+    env.reset(seed=0)
+    ctrl = base._ctrl[0].copy()
+    nctl = base.max_episode_steps
+    initial = base._p.plant.initial_state
+    d = mujoco.MjData(m)
+    state = mujoco.mjtState.mjSTATE_FULLPHYSICS
+
+    def loop_with_ctrl():
+        mujoco.mj_setState(m, d, initial, state)
+        for k in range(nctl * fs):
+            d.ctrl[:] = ctrl[k]
+            mujoco.mj_step(m, d)
+
+    def loop_nstep():
+        mujoco.mj_setState(m, d, initial, state)
+        for _ in range(nctl):
+            mujoco.mj_step(m, d, fs)
+
+    roll = mujoco.rollout.Rollout(nthread=0)
+    states = np.empty((1, nctl * fs, initial.size))
+    sensors = np.empty((1, nctl * fs, m.nsensordata))
+    ctrl3 = ctrl[None].copy()
+    x0 = initial[None].copy()
+    spec = mujoco.mjtState.mjSTATE_CTRL.value
+
+    def rollout_per_period():
+        for k in range(nctl):
+            a, b = k * fs, (k + 1) * fs
+            roll.rollout_.rollout([m], [d], fs, spec, x0 if k == 0 else states[:, a - 1], None, ctrl3[:, a:b],
+                                  states[:, a:b], sensors[:, a:b], None)
+
+    def python_loop_per_period():
+        mujoco.mj_setState(m, d, initial, state)
+        c = d.ctrl
+        for k in range(nctl):
+            for j in range(k * fs, (k + 1) * fs):
+                c[:] = ctrl3[0, j]
+                mujoco.mj_step(m, d)
+                sensors[0, j] = d.sensordata
+
+    sample_box = gym.spaces.Box(-1.0, 1.0, env.action_space.shape, np.float32)
+    sample_box.seed(0)
+    env.action_space.seed(0)
+    n = 20000
+    box_us = _best_of(lambda: [sample_box.sample() for _ in range(n)]) / n * 1e6
+    fast_us = _best_of(lambda: [env.action_space.sample() for _ in range(n)]) / n * 1e6
+    wrapped = benchmark_step(env, target_duration=seconds, seed=0)
+    unwrapped_env = gym.make(env_id).unwrapped
+    raw = benchmark_step(unwrapped_env, target_duration=seconds, seed=0)
+    action = np.zeros(env.action_space.shape, np.float32)
+
+    def fixed_action_steps():
+        unwrapped_env.reset(seed=1)
+        for _ in range(nctl):
+            unwrapped_env.step(action)
+
+    return {
+        "env_id": env_id, "frame_skip": fs, "physics_timestep_s": float(m.opt.timestep), "control_hz": 1.0 / base.dt,
+        "benchmark_step_env_steps_per_s": wrapped,
+        "benchmark_step_unwrapped_env_steps_per_s": raw,
+        "unwrapped_fixed_action_env_steps_per_s": _per_second(fixed_action_steps, nctl),
+        "bare_mj_step_loop_with_ctrl_env_steps_per_s": _per_second(loop_with_ctrl, nctl),
+        "bare_mj_step_nstep_env_steps_per_s": _per_second(loop_nstep, nctl),
+        "advance_by_rollout_env_steps_per_s": _per_second(rollout_per_period, nctl),
+        "advance_by_python_loop_env_steps_per_s": _per_second(python_loop_per_period, nctl),
+        "env_vs_bare_loop_with_ctrl": wrapped / _per_second(loop_with_ctrl, nctl),
+        "gymnasium_box_sample_us": box_us, "env_action_space_sample_us": fast_us,
+    }
+
+
+def bench_envs(seconds: float) -> list:
+    return [bench_env(env_id, seconds) for env_id in ("vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0")]
+
+
+def _print_envs(envs) -> None:
+    for r in envs:
+        print(f"{r['env_id']:<32} benchmark_step {r['benchmark_step_env_steps_per_s']:8.0f} env steps/s "
+              f"(unwrapped {r['benchmark_step_unwrapped_env_steps_per_s']:.0f}) | bare mj_step loop "
+              f"{r['bare_mj_step_loop_with_ctrl_env_steps_per_s']:.0f} (nstep={r['frame_skip']}: "
+              f"{r['bare_mj_step_nstep_env_steps_per_s']:.0f}) | advance: rollout "
+              f"{r['advance_by_rollout_env_steps_per_s']:.0f} vs Python loop "
+              f"{r['advance_by_python_loop_env_steps_per_s']:.0f} | Box.sample {r['gymnasium_box_sample_us']:.1f} us,"
+              f" env sample {r['env_action_space_sample_us']:.1f} us")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--batch", type=int, default=32, help="road realizations in the batched rollout")
     parser.add_argument("--out", default="results/benchmark.json")
+    parser.add_argument("--env-seconds", type=float, default=5.0, help="duration of each benchmark_step run [s]")
+    parser.add_argument("--envs-only", action="store_true",
+                        help="only the environment section (the other sections are kept from --out if it exists)")
     args = parser.parse_args()
-    models = {"quarter_car": vv.presets.passenger_quarter_car(), "full_car": vv.presets.jazar_full_car()}
-    results = [bench_vehicle(name, v, args.seconds, args.batch) for name, v in models.items()]
-    report = {"machine": {"python": platform.python_version(), "mujoco": mujoco.__version__,
-                          "cpus": __import__("os").cpu_count()},
-              "results": results,
-              "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
     out = Path(args.out)
+    previous = json.loads(out.read_text()) if out.is_file() else {}
+    if args.envs_only:
+        results = previous.get("results", [])
+    else:
+        models = {"quarter_car": vv.presets.passenger_quarter_car(), "full_car": vv.presets.jazar_full_car()}
+        results = [bench_vehicle(name, v, args.seconds, args.batch) for name, v in models.items()]
+    envs = bench_envs(args.env_seconds)
+    report = {"machine": {"python": platform.python_version(), "mujoco": mujoco.__version__,
+                          "cpus": __import__("os").cpu_count(), "load_average_1min": __import__("os").getloadavg()[0]},
+              "results": results,
+              "envs": envs,
+              "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(report, indent=2))
+    _print_envs(envs)
     for r in results:
         print(f"{r['model']:<12} bare {r['bare_mj_step_steps_per_s']:9.0f} steps/s | run {r['run_open_loop_vs_bare']:.2f}x"
               f" bare | run+controller {r['run_with_controller_vs_bare']:.2f}x | batched {r['batch']} x "

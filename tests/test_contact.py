@@ -126,11 +126,27 @@ def test_damped_road_elements_random_road_rms(name):
         assert abs(contact["simulated"][output] / point["simulated"][output] - 1.0) < 1e-2, output
 
 
-def test_contact_mode_is_not_batched():
-    """Asserts run_batch in contact mode raises, naming why (road states are written every step)."""
+def test_contact_mode_batches_roads_bit_for_bit():
+    """Asserts run_batch in contact mode (one model per road, all in one mujoco.rollout call on 2 threads) gives
+    each road's single run exactly, and that the stepping loop (with a zero controller) gives the same run as the
+    rollout within 1e-9 of the peak tire force."""
+    car = vv.presets.passenger_quarter_car()
+    grid = np.arange(-6.0, 20.0, 0.02)
+    roads = [vv.roads.sampled(vv.roads.CosineBump(h, 1.0, start=2.0), grid) for h in (0.03, 0.05, 0.08)]
+    sim = vv.Simulator(car, roads[0], 10.0, tire="contact")
+    batch = sim.run_batch(1.0, roads=roads, nthread=2)
+    for road, trajectory in zip(roads, batch):
+        single = vv.Simulator(car, road, 10.0, tire="contact").run(1.0)
+        np.testing.assert_array_equal(trajectory.tire_force, single.tire_force)
+    looped = sim.run(1.0, controller=lambda t, state: np.zeros(1))
+    np.testing.assert_allclose(looped.tire_force, batch[0].tire_force, atol=1e-9 * batch[0].tire_force.max())
+
+
+def test_contact_batch_refuses_damped_tires():
+    """Asserts run_batch in contact mode raises for a damped tire, naming why (its damper is fed every step)."""
     x = np.arange(-5, 20, 0.05)
-    sim = vv.Simulator(vv.presets.passenger_quarter_car(), vv.Profile(x, 0 * x), 10.0, tire="contact")
-    with pytest.raises(vv.ParameterError, match="mujoco.rollout"):
+    sim = vv.Simulator(vv.presets.bus_quarter_car(), vv.Profile(x, 0 * x), 10.0, tire="contact")
+    with pytest.raises(vv.ParameterError, match="undamped tires"):
         sim.run_batch(0.1)
 
 

@@ -30,9 +30,9 @@ def test_free_vibration_energy_never_increases():
     """Asserts, with a progressive spring and an asymmetric digressive quadratic damper, that the mechanical energy
     never rises by more than 1e-5 of its start value in a step (the semi-implicit step's bounded energy ripple,
     measured 6e-6) and falls over every 50 ms."""
-    t, x, v, energy, dt = _free_vibration(CAR)
+    _, _, _, energy, dt = _free_vibration(CAR)
     assert np.diff(energy).max() < 1e-5 * energy[0]
-    window = int(round(0.05 / dt))
+    window = round(0.05 / dt)
     assert (np.diff(energy[::window]) < 0).all()
 
 

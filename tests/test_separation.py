@@ -60,15 +60,17 @@ def test_tire_force_identity_holds_for_any_suspension():
     wheel, F_tire = ms (zs'' + g) + mu (zu'' + g) at every step to 1e-6 of the static load, and that contact is
     lost exactly when ms zs'' + mu zu'' < -(ms + mu) g (accelerations of each step from the recorded positions).
 
-    Run with MuJoCo's Euler integrator: implicitfast's implicit update of the suspension damper is not exactly
-    internal, and the step's sum misses the identity by up to 0.55 % of the tire force (117 N at 21 kN here)."""
+    Run with MuJoCo's Euler integrator. With implicitfast the step's sum misses the identity by up to 0.55 % of the
+    tire force (117 N at 21 kN here): MuJoCo 4.0.1 keeps only the diagonal of the implicit damping derivative of a
+    tendon that spans two kinematic trees (body and wheel; ``D_rownnz`` is 1 per row), so the damper's implicit
+    update is not internal."""
     car = vv.QuarterCar(375.0, 45.0, 20e3, 1.5e3, 200e3, stops=BumpStops(0.04, 0.04, 150e3),
                         damper=Damper(rebound_share=0.7, knee=0.2, knee_ratio=0.4))
     rng = np.random.default_rng(0)
     pushes = rng.uniform(-800.0, 800.0, 10000)
     sim = vv.Simulator(car, vv.roads.CosineBump(0.1, 0.5, start=2.0), 15.0)
     sim.plant.model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
-    trajectory = sim.run(1.0, controller=lambda t, state: pushes[int(round(t / sim.timestep))])
+    trajectory = sim.run(1.0, controller=lambda t, state: pushes[round(t / sim.timestep)])
     dt, g = sim.timestep, vv.params.GRAVITY
     accel = lambda x: (x[2:] - 2 * x[1:-1] + x[:-2]) / dt**2  # noqa: E731 - step k's acceleration
     total = car.ms * (accel(trajectory.body_disp) + g) + car.mu * (accel(trajectory.wheel_disp[:, 0]) + g)
@@ -98,5 +100,23 @@ def test_which_wheel_lifts_and_when_matches_the_reference(name):
         times = [t for t, c, _ in expected if c == corner]
         ref_air = sum(b - a for a, b in zip(times[::2], times[1::2]))
         if ref_air:
-            air = (~trajectory.in_contact[:, trajectory.corners.index(corner)]).sum() * (trajectory.t[1] - trajectory.t[0])
+            column = trajectory.corners.index(corner)
+            air = (~trajectory.in_contact[:, column]).sum() * (trajectory.t[1] - trajectory.t[0])
             assert air == pytest.approx(ref_air, rel=2e-2), corner
+
+
+def test_separation_and_hysteresis_commands_write_their_plots(tmp_path, capsys):
+    """Asserts `vv-mujoco separation` prints the analytic limit per frequency and writes the map, and
+    `vv-mujoco hysteresis` prints pi c omega A^2 for a symmetric linear damper (eq. 4.13) and writes the loops."""
+    from vv_mujoco.cli import main
+
+    assert main(["separation", "--nf", "3", "--nr", "5", "--plot", str(tmp_path / "sep.png")]) == 0
+    limit = vv.LinearModel(CAR).separation_limit(np.geomspace(1.0, 25.0, 3))
+    out = capsys.readouterr().out
+    for value in limit:
+        assert f"{1e3 * value:11.3f}" in out
+    assert (tmp_path / "sep.png").stat().st_size > 10_000
+    assert main(["hysteresis", "--rebound-share", "0.5", "--freqs", "2", "--plot", str(tmp_path / "h.png")]) == 0
+    energy = np.pi * 1500.0 * 2 * np.pi * 2.0 * 0.03**2
+    assert f"{energy:10.4g} J/cycle" in capsys.readouterr().out
+    assert (tmp_path / "h.png").stat().st_size > 10_000

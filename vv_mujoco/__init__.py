@@ -7,16 +7,22 @@ Use it as ``import vv_mujoco as vv``:
   :class:`FullCar`, and documented parameter sets in :mod:`vv_mujoco.presets`;
 * the analytic twin :class:`LinearModel` (M, C, K, state space, modes, FRFs, RMS responses to ISO 8608 roads) and the
   one-DOF closed forms in :mod:`vv_mujoco.sdof` (:func:`step_metrics`, :func:`free_response`, ...);
+* nonlinear suspension elements in :mod:`vv_mujoco.elements` (:class:`BumpStops`, :class:`Damper`,
+  :class:`SemiActiveDamper`);
 * roads in :mod:`vv_mujoco.roads` (:class:`RoadPSD`, :class:`Profile`, events);
-* the MuJoCo side: :func:`build_model` and :class:`Simulator` (runs, batched rollouts, MuJoCo's own eigenvalues).
+* ride metrics (ISO 2631-1 weightings, a_w, VDV, ...) in :mod:`vv_mujoco.metrics` and controllers (passive,
+  skyhook, groundhook, hybrid, LQR) in :mod:`vv_mujoco.control`;
+* the MuJoCo side: :func:`build_model` and :class:`Simulator` (runs, batched rollouts, MuJoCo's own eigenvalues),
+  and tire-road separation maps in :mod:`vv_mujoco.separation`.
 
-The analytic modules (params, linear, sdof, roads) never import MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily,
+The analytic modules (params, elements, linear, sdof, roads, metrics, control) never import MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily,
 on first use of :func:`build_model` or :class:`Simulator`. Units are SI; the sign convention is written once in
 :mod:`vv_mujoco.params`.
 """
 
-from . import presets, roads, sdof
+from . import control, elements, metrics, presets, roads, sdof
 from ._checks import ParameterError
+from .elements import BumpStops, Damper, SemiActiveDamper
 from .linear import LinearModel, Mode, StateSpace
 from .params import BicycleCar, Corner, FullCar, HalfCar, OneEighthCar, QuarterCar
 from .roads import Profile, RoadPSD
@@ -25,11 +31,12 @@ from .sdof import free_response, step_metrics, step_response, transmissibility
 __version__ = "0.1.0"
 
 _LAZY = {"build_model": "mjcf", "Simulator": "sim", "Trajectory": "sim", "SimulationError": "sim",
-         "VehicleState": "sim", "render": None}
+         "VehicleState": "sim", "render": None, "separation": None}
 
 __all__ = ["OneEighthCar", "QuarterCar", "Corner", "BicycleCar", "HalfCar", "FullCar", "LinearModel", "Mode",
            "StateSpace", "RoadPSD", "Profile", "ParameterError", "free_response", "step_metrics", "step_response",
-           "transmissibility", "presets", "roads", "sdof", *_LAZY]
+           "transmissibility", "presets", "roads", "sdof", "control", "elements", "metrics", "BumpStops", "Damper",
+           "SemiActiveDamper", *_LAZY]
 
 
 def __getattr__(name):
@@ -40,3 +47,17 @@ def __getattr__(name):
             return importlib.import_module(f".{name}", __name__)
         return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+# Gymnasium environments (the "rl" extra): register one id per spec file of envs/ ("vv_mujoco/QuarterCarActive-v0",
+# ...) with string entry points, so MuJoCo is still imported lazily; vv.make_env(path) makes one from a user's spec.
+try:
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:  # without gymnasium there is nothing to register
+    pass
+else:
+    from .envs import register_envs as _register_envs
+
+    _register_envs()
+    _LAZY["make_env"] = "envs"
+    __all__.append("make_env")

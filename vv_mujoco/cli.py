@@ -1,6 +1,7 @@
-"""Command line: ``vv-mujoco demo`` and ``vv-mujoco validate``.
+"""Command line: ``vv-mujoco demo``, ``validate``, ``rollout``, ``separation`` and ``hysteresis``.
 
-The CLI is thin: it calls :mod:`vv_mujoco.validate` and prints; errors of the package print one line and exit 2.
+The CLI is thin: it calls :mod:`vv_mujoco.validate` or the environments of :mod:`vv_mujoco.envs` and prints; errors
+of the package print one line and exit 2.
 """
 
 from __future__ import annotations
@@ -94,6 +95,120 @@ def _plot(path, trajectory, frf) -> None:
     plt.close(fig)
 
 
+def rollout_command(args) -> int:
+    """Run one episode of a policy in an environment headless: print its metrics, optionally write an mp4."""
+    import json
+    import os
+
+    os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
+    import gymnasium as gym
+
+    import vv_mujoco as vv
+    from .envs.policies import as_policy, run_episode
+
+    base_kwargs = {"render_mode": "rgb_array"} if args.video else {}
+    if args.video:
+        base_kwargs.update(width=args.width, height=args.height, camera=args.camera)
+    probe = vv.make_env(args.env_id)
+    control_hz = probe.unwrapped.config.timing["control_hz"]
+    probe.close()
+    steps = int(round(args.seconds * control_hz))
+    if steps < 1 or abs(steps - args.seconds * control_hz) > 1e-6 * max(1.0, steps):
+        raise ParameterError(f"--seconds must be a positive whole number of control periods of {1 / control_hz:g} s, "
+                             f"got {args.seconds!r}")
+    env = vv.make_env(args.env_id, overrides={"timing": {"episode_seconds": steps / control_hz}}, **base_kwargs)
+    policy = as_policy(args.policy, env)
+    every = max(1, int(round(control_hz / args.fps))) if args.video else 0
+    bar = None
+    try:
+        from tqdm import tqdm
+
+        bar = tqdm(total=steps, unit="step", desc=f"{args.policy} on {env.spec.id}", disable=None, leave=False)
+    except ImportError:  # the progress bar is optional
+        pass
+    start = time.perf_counter()
+    try:
+        info, frames = run_episode(env, policy, seed=args.seed, render_every=every,
+                                   progress=bar.update if bar is not None else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - start
+    metrics = info["episode_metrics"]
+    print(f"{args.policy} on {env.spec.id}: {metrics['steps']} steps ({metrics['steps'] / control_hz:g} s), "
+          f"road class {metrics['road_class']}, {metrics['speed']:.2f} m/s, road seed {metrics['road_seed']}, "
+          f"{wall:.1f} s wall")
+    for key, value in metrics.items():
+        if key in ("road_class", "speed", "road_seed", "steps"):
+            continue
+        text = f"{value:.6g}" if isinstance(value, float) else str(value)
+        print(f"  {key:<34} {text}")
+    if args.video:
+        from .render import write_video
+
+        write_video(np.stack(frames), args.video, fps=control_hz / every)
+        print(f"video: {len(frames)} frames at {control_hz / every:g} fps -> {args.video}")
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump({"env_id": env.spec.id, "policy": args.policy, "seed": args.seed, **metrics}, handle,
+                      indent=2, default=str)
+    env.close()
+    return 0
+
+
+def separation_command(args) -> int:
+    """Simulate the separation map of a preset and plot it with the analytic limit Y_sep(f)."""
+    from .separation import plot_separation_map, separation_map
+
+    car = _MODELS[args.model]()
+    freqs = np.geomspace(args.fmin, args.fmax, args.nf)
+    ratios = np.geomspace(args.rmin, args.rmax, args.nr)
+    result = separation_map(car, freqs, ratios, relative=True, speed=args.speed)
+    print(f"{args.model}: steady harmonic road, amplitudes {args.rmin:g}-{args.rmax:g} x Y_sep(f)")
+    print(f"  {'f [Hz]':>8} {'Y_sep [mm]':>11} {'onset [mm]':>11} {'airborne at max':>16} {'impact at max':>14}")
+    for i, f in enumerate(freqs):
+        hit = np.flatnonzero(result.separated[i])
+        onset = f"{1e3 * result.amplitudes[i, hit[0]]:11.3f}" if hit.size else f"{'none':>11}"
+        print(f"  {f:8.3g} {1e3 * result.limit[i]:11.3f} {onset} {result.airborne_fraction[i, -1]:16.3f} "
+              f"{result.impact[i, -1]:14.3f}")
+    _save(args.plot, lambda: plot_separation_map(result))
+    return 0
+
+
+def hysteresis_command(args) -> int:
+    """Force-deflection loops of a damper law; prints the energy dissipated per cycle (book eq. 4.13)."""
+    import vv_mujoco as vv
+    from .elements import hysteresis_loop, loop_energy, plot_hysteresis
+
+    corner = vv.Corner(mu=45.0, ks=20e3, cs=args.cs, kt=200e3,
+                       damper=vv.Damper(rebound_share=args.rebound_share, knee=args.knee,
+                                        knee_ratio=args.knee_ratio, quadratic=args.quadratic))
+    print(f"damper: cs {args.cs:g} N s/m, rebound share {args.rebound_share:g}, knee {args.knee:g} m/s, "
+          f"knee ratio {args.knee_ratio:g}, quadratic {args.quadratic:g} N s^2/m^2; amplitude {args.amplitude:g} m")
+    for f in args.freqs:
+        x, force = hysteresis_loop(corner, args.amplitude, f, points=4001)
+        linear = np.pi * args.cs * 2 * np.pi * f * args.amplitude**2
+        print(f"  {f:6.3g} Hz: {loop_energy(x, force):10.4g} J/cycle (linear cs: {linear:.4g} J)")
+    _save(args.plot, lambda: plot_hysteresis(corner, args.amplitude, args.freqs))
+    return 0
+
+
+def _save(path, draw) -> None:
+    """Draw with matplotlib (Agg) and save to ``path``."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as error:
+        raise ParameterError("the plot needs matplotlib: pip install 'vv_mujoco[plot]'") from error
+    ax = draw()
+    ax.figure.tight_layout()
+    ax.figure.savefig(path, dpi=110)
+    plt.close(ax.figure)
+    print(f"plot written to {path}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="vv-mujoco", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -106,6 +221,40 @@ def main(argv=None) -> int:
     val = sub.add_parser("validate", help="cross-validate MuJoCo models against their twins")
     val.add_argument("--model", choices=[*_MODELS, "all"], default="all")
     val.set_defaults(func=validate_command)
+    roll = sub.add_parser("rollout", help="run a policy in an environment headless; metrics and an mp4")
+    roll.add_argument("env_id", help="a registered id (vv_mujoco/QuarterCarActive-v0), a shipped spec name or a "
+                                     "spec file")
+    roll.add_argument("--policy", default="passive", help="passive, skyhook, lqr, or PATH.zip (a saved SB3 model)")
+    roll.add_argument("--video", default=None, help="write an mp4 here")
+    roll.add_argument("--seconds", type=float, default=10.0, help="episode length [s]")
+    roll.add_argument("--seed", type=int, default=0, help="environment seed (road class, speed, realization)")
+    roll.add_argument("--fps", type=float, default=25.0, help="video frame rate [1/s] (a divisor of the control rate)")
+    roll.add_argument("--width", type=int, default=480, help="video width [pixels], <= 640")
+    roll.add_argument("--height", type=int, default=360, help="video height [pixels], <= 480")
+    roll.add_argument("--camera", default=None, help="camera: chase (default with several corners) or side")
+    roll.add_argument("--json", default=None, help="also write the metrics to this JSON file")
+    roll.set_defaults(func=rollout_command)
+    sep = sub.add_parser("separation", help="tire-road separation map with the analytic limit (book ch. 14)")
+    sep.add_argument("--model", choices=list(_MODELS), default="quarter_car")
+    sep.add_argument("--fmin", type=float, default=1.0, help="lowest road frequency [Hz]")
+    sep.add_argument("--fmax", type=float, default=25.0, help="highest road frequency [Hz]")
+    sep.add_argument("--nf", type=int, default=12, help="number of frequencies (log spaced)")
+    sep.add_argument("--rmin", type=float, default=0.5, help="smallest amplitude, as a multiple of Y_sep(f)")
+    sep.add_argument("--rmax", type=float, default=2.0, help="largest amplitude, as a multiple of Y_sep(f)")
+    sep.add_argument("--nr", type=int, default=13, help="number of amplitudes (log spaced)")
+    sep.add_argument("--speed", type=float, default=20.0, help="speed [m/s]")
+    sep.add_argument("--plot", default="vv_separation.png", help="output image path")
+    sep.set_defaults(func=separation_command)
+    hys = sub.add_parser("hysteresis", help="force-deflection loops of a damper law (book ch. 2.3)")
+    hys.add_argument("--cs", type=float, default=1500.0, help="mean low-speed damping [N s/m]")
+    hys.add_argument("--rebound-share", type=float, default=0.7, help="share of the damping in rebound (0-1)")
+    hys.add_argument("--knee", type=float, default=float("inf"), help="knee speed [m/s]")
+    hys.add_argument("--knee-ratio", type=float, default=1.0, help="slope beyond the knee / slope below it")
+    hys.add_argument("--quadratic", type=float, default=0.0, help="quadratic coefficient [N s^2/m^2]")
+    hys.add_argument("--amplitude", type=float, default=0.03, help="travel amplitude [m]")
+    hys.add_argument("--freqs", type=float, nargs="+", default=[0.5, 1.0, 2.0, 4.0], help="frequencies [Hz]")
+    hys.add_argument("--plot", default="vv_hysteresis.png", help="output image path")
+    hys.set_defaults(func=hysteresis_command)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -31,13 +31,16 @@ Two tire modes (``tire=``):
   contact against a height field"). Under each corner a light tread body (:data:`TREAD_MASS`, not part of ``mu``)
   rides on its own vertical slide; the tire spring-damper acts between the wheel and the tread through a fixed
   tendon ``z_wheel - z_tread`` and the same unilateral actuator (it pushes only, so the wheel can fly while the tread
-  stays on the road, held by a constant down-force, :data:`TREAD_ACCEL` times its mass). Its spring acts on the tendon; its damper term is the
-  control ``ctrl = ct (z_road' - z_wheel')`` [N] that the simulator writes before every step from the known road rate
-  and the wheel velocity, so the clamp ``f = max(0, kt (z_tread - z_wheel) + ctrl)`` holds on the total force. (A
-  damper on the tendon velocity would pick up the tread's one-step velocity jolts at hfield facet edges, kN spikes.) The tread's small sphere touches, near-rigidly, an
-  hfield on a road body of its own (slides x and z). The car never translates: the simulator overwrites each road
-  body's state before every step (x = -distance travelled, z-velocity = speed x slope under the tread), so the
-  contact sees the true normal closing velocity and no sliding. Each track's profile becomes one hfield asset
+  stays on the road, held by a constant down-force, :data:`TREAD_ACCEL` times its mass). Its spring acts on the
+  tendon; its damper term is the control ``ctrl = ct (z_road' - z_wheel')`` [N] that the simulator writes before
+  every step from the known road rate and the wheel velocity, so the clamp ``f = max(0, kt (z_tread - z_wheel) +
+  ctrl)`` holds on the total force (a damper on the tendon velocity would pick up the tread's one-step velocity jolts
+  at hfield facet edges, kN spikes). The tread's small sphere touches, near-rigidly, an hfield on a road surface body
+  of its own. The car never translates; the road moves under it, driven only by rollout-compatible inputs: a mocap
+  body ``road`` carries the x shift (x = -distance travelled), and its child ``road_surface`` (:data:`ROAD_MASS`, on a
+  vertical slide) gets, through an applied force, the z-velocity = speed x slope under the tread, while the mocap's z
+  cancels the child's height, so the surface stays in place and the contact sees the true normal closing velocity
+  and no sliding. Each track's profile becomes one hfield asset
   (two identical rows, so the surface is linear in x between samples, normalized to [0, 1] above the profile minimum).
 """
 
@@ -53,7 +56,7 @@ from .linear import LinearModel
 from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar
 
 __all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "DEFAULT_TIMESTEP", "MODEL_FILES",
-           "TIRE_MODES", "TREAD_MASS", "TREAD_RATED_LOAD", "TREAD_ACCEL"]
+           "TIRE_MODES", "TREAD_MASS", "TREAD_RATED_LOAD", "TREAD_ACCEL", "ROAD_MASS"]
 
 DEFAULT_TIMESTEP = 2.5e-4
 """Default physics timestep [s]. At 0.25 ms the implicitfast integrator keeps every damped eigenvalue within about
@@ -80,7 +83,10 @@ wheel flies (1000 N on a 0.5 kg tread)."""
 _TREAD_RADIUS = 0.005  # [m] tread sphere: small against the road features, large enough not to sink into facets
 _CONTACT_IMPEDANCE = 0.998  # solimp d: near-rigid (static penetration ~ 5 micrometres), yet no ringing of the tread
 _CONTACT_GAP = 0.002  # [m] keep a contact row active across the convex kinks between hfield facets
-_ROAD_MASS = 1e4  # [kg] road bodies; their state is overwritten every step, so the value only needs to be large
+ROAD_MASS = 1e9
+"""Mass of each contact-mode road surface body [kg]: so heavy that the dynamic tire force changes its velocity by
+less than 1e-9 m/s per step (1e10 kg degrades MuJoCo's constraint solver); the simulator sets its velocity through
+an applied force (see :meth:`vv_mujoco.sim._Plant.road_controls`)."""
 _HFIELD_HALF_WIDTH = 0.15  # [m] lateral half-width of each road strip (drawing; the tread is a point)
 _LEAD_IN = 1.0  # [m] level road before the front corners' start, beyond the wheelbase
 _WHEEL_RADIUS = 0.3  # [m] drawing only: the point tire acts at the wheel joint, not at a geometric contact
@@ -143,7 +149,20 @@ def build_model(vehicle, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "poi
     mujoco.MjModel
         ``qpos = 0`` is the unloaded reference geometry over a flat road at height 0.
     """
-    return build_spec(vehicle, timestep=timestep, tire=tire, tracks=tracks).compile()
+    model = build_spec(vehicle, timestep=timestep, tire=tire, tracks=tracks).compile()
+    if tire == "contact":
+        _exclude_road_inertia(model)
+    return model
+
+
+def _exclude_road_inertia(model: mujoco.MjModel) -> None:
+    """Base the solver's tolerance scale (``stat.meaninertia``) on the vehicle, not the :data:`ROAD_MASS` surfaces.
+
+    MuJoCo scales its constraint-solver tolerance by the mean inertia; the 1e10 kg road surfaces would stop it
+    early, and the tread contact would then be off by tenths of a percent.
+    """
+    road = {model.joint(j).dofadr[0] for j in range(model.njnt) if model.joint(j).name.startswith("road_z")}
+    model.stat.meaninertia = float(np.mean([model.dof_M0[i] for i in range(model.nv) if i not in road]))
 
 
 def build_spec(vehicle, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "point", tracks=None) -> mujoco.MjSpec:
@@ -230,13 +249,13 @@ def _add_contact_tires(spec: mujoco.MjSpec, vehicle, tracks) -> None:
                                  target=element("tread", c.name))
         load.gainprm[0], load.biastype = 0.0, mujoco.mjtBias.mjBIAS_AFFINE
         load.biasprm[:3] = [-TREAD_ACCEL * mass, 0.0, 0.0]
-        road = spec.worldbody.add_body(name=element("road", c.name), pos=[c.x, c.y, 0.0])
-        for axis, name in (([1, 0, 0], "road_x"), ([0, 0, 1], "road_z")):
-            road.add_joint(name=element(name, c.name), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
-        road.mass, road.inertia = _ROAD_MASS, [_ROAD_MASS] * 3
-        road.add_geom(name=element("road", c.name), type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname=f"track{index}",
-                      pos=[0.5 * (x[0] + x[-1]), 0.0, float(z.min())], contype=1, conaffinity=1, condim=1,
-                      material="road")
+        road = spec.worldbody.add_body(name=element("road", c.name), pos=[c.x, c.y, 0.0], mocap=True)
+        surface = road.add_body(name=element("road_surface", c.name))
+        surface.add_joint(name=element("road_z", c.name), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
+        surface.mass, surface.inertia, surface.gravcomp = ROAD_MASS, [ROAD_MASS] * 3, 1.0
+        surface.add_geom(name=element("road", c.name), type=mujoco.mjtGeom.mjGEOM_HFIELD,
+                         hfieldname=f"track{index}", pos=[0.5 * (x[0] + x[-1]), 0.0, float(z.min())], contype=1,
+                         conaffinity=1, condim=1, material="road")
 
 
 def _write_body(spec: mujoco.MjSpec, layout: Layout) -> None:

@@ -2,7 +2,9 @@
 
 Rendering uses a drawing copy of the model in the contact-tire layout (:mod:`vv_mujoco.mjcf`): every track becomes
 an hfield on a road strip under its corners, moved by the distance travelled, whatever tire mode simulated the
-run. Set ``MUJOCO_GL`` (``egl`` or ``osmesa``) before MuJoCo is first imported to render without a display.
+run. :class:`RoadScene` draws one state at a time (the Gymnasium environments use it); :func:`render_frames` draws a
+recorded :class:`~vv_mujoco.sim.Trajectory`. Set ``MUJOCO_GL`` (``egl`` or ``osmesa``) before MuJoCo is first
+imported to render without a display.
 """
 
 from __future__ import annotations
@@ -10,21 +12,99 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import ParameterError, positive
-from ._road_input import distances
+from ._road_input import RoadInput, distances
 from .mjcf import build_model, element
 from .roads import Profile, sampled
 
-__all__ = ["render_frames", "write_video"]
+__all__ = ["RoadScene", "render_frames", "write_video"]
 
 _DRAW_DX = 0.02  # [m] grid on which a callable road is sampled for drawing (drawing only; physics never resamples)
+_LEAD = 5.0  # [m] road drawn before the start
 
 
-def _drawable_tracks(sim, trajectory):
-    """The simulator's road tracks as Profiles (callables sampled on a drawing grid covering the run)."""
-    tracks = sim.road.tracks[:1] if sim.road.tracks[0] is sim.road.tracks[1] else sim.road.tracks
-    reach = float(sim.speed.distance(trajectory.t[-1])) + 5.0
-    grid = np.arange(-5.0, reach + _DRAW_DX, _DRAW_DX)
+def _drawable_tracks(road: RoadInput, reach: float):
+    """The road's tracks as Profiles (callables sampled on a drawing grid from -5 m to ``reach`` + 5 m)."""
+    tracks = road.tracks[:1] if road.tracks[0] is road.tracks[1] else road.tracks
+    grid = np.arange(-_LEAD, reach + _LEAD + _DRAW_DX, _DRAW_DX)
     return tuple(t if isinstance(t, Profile) else sampled(t, grid) for t in tracks)
+
+
+class RoadScene:
+    """An offscreen drawing of one vehicle over its road, one state at a time.
+
+    Parameters
+    ----------
+    vehicle : parameter object
+        The vehicle (its MJCF model is rebuilt in the contact layout for drawing).
+    road : road accepted by :class:`~vv_mujoco.Simulator`
+        The road; callables are sampled on a 2 cm grid up to ``reach``.
+    reach : float
+        Largest road distance to draw [m].
+    timestep : float
+        Timestep of the drawing model [s] (no effect on the picture).
+    width, height : int
+        Image size [pixels] (at most the model's offscreen buffer, 640 x 480).
+    camera : str
+        A camera of the model: ``"side"`` (every model) or ``"chase"`` (bicycle, half and full car); both track the
+        body.
+    """
+
+    def __init__(self, vehicle, road, reach: float, *, timestep: float, width: int = 640, height: int = 480,
+                 camera: str = "side"):
+        import mujoco
+
+        self._mujoco = mujoco
+        tracks = _drawable_tracks(RoadInput(road), positive("reach", reach, "m"))
+        self.model = build_model(vehicle, timestep=timestep, tire="contact", tracks=tracks)
+        self.data = mujoco.MjData(self.model)
+        cameras = [self.model.camera(i).name for i in range(self.model.ncam)]
+        if camera not in cameras:
+            raise ParameterError(f"camera must be one of {cameras}, got {camera!r}")
+        self.camera = camera
+        try:
+            self.renderer = mujoco.Renderer(self.model, height=height, width=width)
+        except ValueError as error:
+            raise ParameterError(f"width x height must fit the offscreen buffer 640 x 480, got {width} x {height}"
+                                 ) from error
+        self._corners = vehicle.layout().corner_names
+        self._road = [(self.model.body(element("road", c.name)).mocapid[0], c.x, c.y)
+                      for c in vehicle.layout().corners]
+        self._tread = [self.model.joint(element("tread", c)).qposadr[0] for c in self._corners]
+        self._joint_map = None
+
+    def _joints(self, plant):
+        """(drawing qpos address, plant qpos address) of every vehicle joint."""
+        if self._joint_map is None:
+            names = [plant.model.joint(j).name for j in range(plant.model.njnt)]
+            self._joint_map = [(self.model.joint(n).qposadr[0], plant.model.joint(n).qposadr[0]) for n in names]
+        return self._joint_map
+
+    def draw(self, plant, qpos: np.ndarray, s: np.ndarray, road: np.ndarray) -> np.ndarray:
+        """One frame: the vehicle at ``qpos`` (of ``plant.model``), corner distances ``s`` [m] and road heights
+        ``road`` [m] under the corners. Returns (height, width, 3) uint8."""
+        data = self.data
+        data.qpos[:] = 0.0
+        for dst, src in self._joints(plant):
+            data.qpos[dst] = qpos[src]
+        for j in range(len(self._corners)):
+            mocap, x, y = self._road[j]
+            data.mocap_pos[mocap] = [x - s[j], y, 0.0]
+            data.qpos[self._tread[j]] = road[j]
+        self._mujoco.mj_forward(self.model, data)
+        self.renderer.update_scene(data, camera=self.camera)
+        return self.renderer.render()
+
+    def close(self) -> None:
+        """Release the rendering context."""
+        if self.renderer is not None:
+            self.renderer.close()
+            self.renderer = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def render_frames(sim, trajectory, *, fps: float = 30.0, width: int = 640, height: int = 480,
@@ -49,32 +129,20 @@ def render_frames(sim, trajectory, *, fps: float = 30.0, width: int = 640, heigh
     numpy.ndarray
         Frames, shape (nframes, height, width, 3), uint8.
     """
-    import mujoco
-
     fps = positive("fps", fps, "1/s")
     plant = sim.plant
-    model = build_model(sim.vehicle, timestep=sim.timestep, tire="contact", tracks=_drawable_tracks(sim, trajectory))
-    data = mujoco.MjData(model)
-    try:
-        renderer = mujoco.Renderer(model, height=height, width=width)
-    except ValueError as error:
-        raise ParameterError(f"width x height must fit the offscreen buffer 640 x 480, got {width} x {height}") from error
+    reach = float(sim.speed.distance(trajectory.t[-1]))
     step = max(1, int(round(1.0 / (fps * sim.timestep))))
     frames = []
-    names = [model.joint(j).name for j in range(model.njnt)]
-    vehicle_joints = [n for n in names if n in {plant.model.joint(j).name for j in range(plant.model.njnt)}]
-    with renderer:
+    names = [plant.model.joint(j).name for j in range(plant.model.njnt)]
+    with RoadScene(sim.vehicle, sim.road, max(reach, 1.0), timestep=sim.timestep, width=width, height=height,
+                   camera=camera) as scene:
         for k in range(0, trajectory.t.size, step):
-            data.qpos[:] = 0.0
-            for name in vehicle_joints:
-                data.qpos[model.joint(name).qposadr[0]] = _joint_position(plant, trajectory, name, k)
+            qpos = np.zeros(plant.model.nq)
+            for name in names:
+                qpos[plant.model.joint(name).qposadr[0]] = _joint_position(plant, trajectory, name, k)
             s = distances(plant.layout, sim.speed, trajectory.t[k])[0]
-            for j, corner in enumerate(plant.corners):
-                data.qpos[model.joint(element("road_x", corner)).qposadr[0]] = -s[j]
-                data.qpos[model.joint(element("tread", corner)).qposadr[0]] = trajectory.road[k, j]
-            mujoco.mj_forward(model, data)
-            renderer.update_scene(data, camera=camera)
-            frames.append(renderer.render())
+            frames.append(scene.draw(plant, qpos, s, trajectory.road[k]))
     return np.stack(frames)
 
 

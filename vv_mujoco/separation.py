@@ -25,7 +25,8 @@ __all__ = ["SeparationMap", "separation_map", "separation_onset", "plot_separati
 class SeparationMap:
     """Steady-state separation measures on a (frequency, amplitude) grid, shape ``(nf, na)``, for one corner.
 
-    ``limit`` is the analytic onset amplitude Y_sep(f) [m] from the in-contact FRF.
+    ``limit`` is the analytic onset amplitude Y_sep(f) [m] from the in-contact FRF at ``freqs``, and
+    ``curve_freqs``, ``curve`` the same limit on a dense log grid over their range, for plotting.
     """
 
     freqs: np.ndarray
@@ -36,6 +37,8 @@ class SeparationMap:
     impact: np.ndarray
     limit: np.ndarray
     corner: str
+    curve_freqs: np.ndarray
+    curve: np.ndarray
 
 
 def separation_map(vehicle, freqs_hz, amplitudes, *, corner: str | None = None, speed: float = 20.0,
@@ -87,8 +90,9 @@ def separation_map(vehicle, freqs_hz, amplitudes, *, corner: str | None = None, 
             out["peak_lift"][i, k] = max(float(gap.max()), 0.0) if air.any() else 0.0
             out["impact"][i, k] = traj.tire_force[steady, j].max() / static
     rows = amps[None, :] * limit[:, None] if relative else np.broadcast_to(amps, shape).copy()
+    dense = np.geomspace(freqs.min(), freqs.max(), 200) if freqs.size > 1 else freqs
     return SeparationMap(freqs, rows, out["airborne_fraction"] > 0, out["airborne_fraction"], out["peak_lift"],
-                         out["impact"], limit, corner)
+                         out["impact"], limit, corner, dense, lm.separation_limit(dense, corner=corner))
 
 
 def separation_onset(vehicle, freqs_hz, *, corner: str | None = None, span: float = 0.05, step: float = 0.005,
@@ -111,7 +115,7 @@ def plot_separation_map(result: SeparationMap, ax=None):
     f = np.repeat(result.freqs[:, None], result.amplitudes.shape[1], axis=1)
     mesh = ax.scatter(f.ravel(), result.amplitudes.ravel(), c=result.airborne_fraction.ravel(), cmap="viridis",
                       s=18, vmin=0.0, vmax=max(float(result.airborne_fraction.max()), 1e-9))
-    ax.plot(result.freqs, result.limit, "r-", label="analytic limit $Y_{sep}(f)$")
+    ax.plot(result.curve_freqs, result.curve, "r-", label="analytic limit $Y_{sep}(f)$")
     ax.set(xscale="log", yscale="log", xlabel="road frequency [Hz]", ylabel="road amplitude [m]",
            title=f"tire-road separation{' (' + result.corner + ')' if result.corner else ''}")
     ax.figure.colorbar(mesh, ax=ax, label="airborne time fraction")

@@ -15,7 +15,7 @@ import mujoco.rollout
 import numpy as np
 
 from ._checks import ParameterError, one_of, positive
-from .mjcf import DEFAULT_TIMESTEP, TIRE_MODES, build_model, element
+from .mjcf import DEFAULT_TIMESTEP, ROAD_MASS, TIRE_MODES, build_model, element
 from ._road_input import RoadInput, Speed, distances
 from .params import GRAVITY
 
@@ -180,22 +180,23 @@ class _Plant:
         self.s_length = np.array([m.sensor(element("susp_length", c.name)).adr[0] if c.has_wheel else -1
                                   for c in corners])
         contact = tire == "contact"
-        road_joints = [element(j, c) for c in self.corners for j in ("road_x", "road_z")] if contact else []
-        self.road_x_q = np.array([jnt(element("road_x", c)).qposadr[0] for c in self.corners] if contact else [], int)
-        self.tread_q = np.array([jnt(element("tread", c)).qposadr[0] for c in self.corners] if contact else [], int)
-        self.tread_v = np.array([jnt(element("tread", c)).dofadr[0] for c in self.corners] if contact else [], int)
-        self.road_z_q = np.array([jnt(element("road_z", c)).qposadr[0] for c in self.corners] if contact else [], int)
-        self.road_x_v = np.array([jnt(element("road_x", c)).dofadr[0] for c in self.corners] if contact else [], int)
-        self.road_z_v = np.array([jnt(element("road_z", c)).dofadr[0] for c in self.corners] if contact else [], int)
-        road_dofs = [jnt(j).dofadr[0] for j in road_joints]
-        self.vehicle_v = np.array([i for i in range(m.nv) if i not in road_dofs])  # dofs the road does not drive
-        self.vehicle_q = np.array([i for i in range(m.nq) if i not in [jnt(j).qposadr[0] for j in road_joints]])
+        names = self.corners if contact else ()
+        self.tread_q = np.array([jnt(element("tread", c)).qposadr[0] for c in names], int)
+        self.tread_v = np.array([jnt(element("tread", c)).dofadr[0] for c in names], int)
+        self.road_z_v = np.array([jnt(element("road_z", c)).dofadr[0] for c in names], int)
+        self.road_mocap = np.array([m.body(element("road", c)).mocapid[0] for c in names], int)
+        road_q = [jnt(element("road_z", c)).qposadr[0] for c in names]
+        self.vehicle_v = np.array([i for i in range(m.nv) if i not in self.road_z_v])  # dofs the road does not drive
+        self.vehicle_q = np.array([i for i in range(m.nq) if i not in road_q])
         self.q_eq = self._equilibrium() if not contact else self._embed(_Plant(vehicle, timestep))
+        tread = [m.body(element("tread", c)).id for c in names]
+        tread_load = np.array([-m.actuator_biasprm[m.actuator(element("tread_load", c)).id, 0] for c in names])
         data = mujoco.MjData(m)
         data.qpos[:] = self.q_eq
         mujoco.mj_forward(m, data)
         self.length_eq = np.where(self.has_wheel, data.sensordata[self.s_length], 0.0)
         self.static_tire_force = data.sensordata[self.s_tire].copy()
+        self.road_reaction = (self.static_tire_force + m.body_mass[tread] * GRAVITY + tread_load) if contact else 0.0
         self.initial_state = np.empty(mujoco.mj_stateSize(m, _STATE))
         mujoco.mj_getState(m, data, self.initial_state, _STATE)
 
@@ -222,7 +223,7 @@ class _Plant:
         raise SimulationError(f"no static equilibrium found: residual acceleration {np.abs(r).max():.3g} m/s^2")
 
     def _embed(self, point: "_Plant") -> np.ndarray:
-        """Contact-mode equilibrium: the point-mode one (same tire law) with treads and road bodies at height 0."""
+        """Contact-mode equilibrium: the point-mode one (same tire law) with treads and road surfaces at height 0."""
         q = np.zeros(self.model.nq)
         for j in range(point.model.njnt):
             name = point.model.joint(j).name
@@ -261,12 +262,38 @@ class _Plant:
             data.qpos[q] += h - np.clip(r / slope, -_SETTLE_STEP, _SETTLE_STEP)
         raise SimulationError(f"treads found no contact equilibrium: residual {np.abs(r).max():.3g} m/s^2")
 
-    def write_road(self, data: mujoco.MjData, s: np.ndarray, rate: np.ndarray) -> None:
-        """Contact mode: place each road body so distance ``s`` [m] is under its corner, rising at ``rate`` [m/s]."""
-        data.qpos[self.road_x_q] = -s
-        data.qpos[self.road_z_q] = 0.0
-        data.qvel[self.road_x_v] = 0.0
+    def road_controls(self, s: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Contact mode: the applied forces (nstep, nv) and mocap positions (nstep, nmocap * 3) that move each road
+        surface so that distance ``s`` [m] (nstep, nc) is under its corner, rising at ``rate`` [m/s].
+
+        The surface body starts at ``rate[0]``; the force ``ROAD_MASS (rate_k - rate_{k-1}) / dt`` gives it
+        ``rate_k`` through step k, and the mocap's z, ``-dt sum_{i<k} rate_i``, cancels the height it gains, so the
+        surface itself stays in place while the contact sees its velocity. A constant force balances the static
+        contact load on it (tire load, tread weight and down-force), so only the dynamic tire force acts on the
+        surface's velocity: ``dF dt / ROAD_MASS``, below 1e-9 m/s per step.
+        """
+        dt = self.model.opt.timestep
+        force = np.zeros((s.shape[0], self.model.nv))
+        force[:, self.road_z_v] = ROAD_MASS * np.diff(rate, axis=0, prepend=rate[:1]) / dt + self.road_reaction
+        mocap = np.zeros((s.shape[0], self.model.nmocap, 3))
+        corners = self.layout.corners
+        mocap[:, self.road_mocap, 0] = np.array([c.x for c in corners]) - s
+        mocap[:, self.road_mocap, 1] = [c.y for c in corners]
+        mocap[:, self.road_mocap, 2] = -dt * np.concatenate([np.zeros((1, self.nc)), np.cumsum(rate[:-1], axis=0)])
+        return force, mocap.reshape(s.shape[0], -1)
+
+    def contact_start(self, road_height: np.ndarray, mocap: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """Contact mode: the start state with each tread settled on its road (mocap positions of the first step)
+        and riding it at the road's first ``rate`` [m/s]."""
+        data = mujoco.MjData(self.model)
+        mujoco.mj_setState(self.model, data, self.start_state(road_height), _STATE)
+        data.mocap_pos[:] = mocap.reshape(-1, 3)
+        self.settle_treads(data)
+        data.qvel[self.tread_v] = rate
         data.qvel[self.road_z_v] = rate
+        state = np.empty(mujoco.mj_stateSize(self.model, _STATE))
+        mujoco.mj_getState(self.model, data, state, _STATE)
+        return state
 
     def travel(self, q, tendon_value, road, *, rate=False) -> np.ndarray:
         """Suspension travel (or its rate) from equilibrium, positive in extension."""
@@ -290,6 +317,11 @@ class _Plant:
         return np.where(self.has_wheel, qvel[self.wheel_v], road_rate)
 
 
+def _tracks(road: RoadInput) -> tuple:
+    """The distinct tracks of a road (one when both sides share it), for the contact mode's hfields."""
+    return road.tracks[:1] if road.tracks[0] is road.tracks[1] else road.tracks
+
+
 class Simulator:
     """Simulate a vehicle driving over a road at a constant or time-varying speed.
 
@@ -310,8 +342,9 @@ class Simulator:
     tire : {"point", "contact"}
         ``"point"``: the tire force acts from the road height under the contact point (fast, batchable).
         ``"contact"``: MuJoCo collision of a tread with an hfield built from each track (see :mod:`vv_mujoco.mjcf`);
-        the road must then be :class:`~vv_mujoco.roads.Profile` tracks on uniform grids, and the run steps in Python
-        because the road bodies' state is written before every step.
+        the road must then be :class:`~vv_mujoco.roads.Profile` tracks on uniform grids. Both modes run open loop
+        in ``mujoco.rollout`` (contact mode with damped tires steps in Python: its tire damper is fed the wheel
+        velocity at every step).
 
     Examples
     --------
@@ -326,10 +359,7 @@ class Simulator:
         self.speed = Speed(speed)
         self.road = RoadInput(road)
         self.tire = one_of("tire", tire, set(TIRE_MODES))
-        tracks = None
-        if tire == "contact":
-            tracks = self.road.tracks[:1] if self.road.tracks[0] is self.road.tracks[1] else self.road.tracks
-        self.plant = _Plant(vehicle, timestep, tire, tracks)
+        self.plant = _Plant(vehicle, timestep, tire, _tracks(self.road) if tire == "contact" else None)
         self.vehicle = vehicle
         self.model = self.plant.model
         self.data = mujoco.MjData(self.model)
@@ -374,35 +404,46 @@ class Simulator:
             If the simulation diverges.
         """
         nstep = self._nstep(duration)
-        z, rate = self.road_inputs(self.plant, self.road, nstep)
-        ctrl = self._controls(self.plant, z, rate)
-        if controller is None and (self.tire == "contact" or command is not None):
+        run = self._inputs(self.plant, self.road, nstep)
+        damped = self.tire == "contact" and (self.plant.tire_damping > 0).any()
+        if controller is None and (damped or command is not None):
             zero = np.zeros(self.plant.nc)
-            controller = lambda t, state: zero  # noqa: E731 - road writes and commands need the stepping loop
+            controller = lambda t, state: zero  # noqa: E731 - tire dampers and commands need the stepping loop
         if controller is None:
-            states, sensors = self._rollout([self.plant.model], [self.plant.initial_state], ctrl[None], 1)
+            states, sensors = self._rollout([self.plant], [run], 1)
             states, sensors = states[0], sensors[0]
         else:
-            states, sensors = self._closed_loop(ctrl, z, rate, controller, command)
+            states, sensors = self._closed_loop(run, controller, command)
         return self._trajectory(self.plant, self.road, states, sensors, nstep)
 
-    def _closed_loop(self, ctrl, z, rate, controller, command=None):
+    def _inputs(self, plant: "_Plant", road: RoadInput, nstep: int) -> dict:
+        """Open-loop inputs of a run: road heights and rates, controls, and the start state; in contact mode also
+        the road surfaces' applied forces and mocap positions (:meth:`_Plant.road_controls`)."""
+        z, rate = self.road_inputs(plant, road, nstep)
+        run = {"z": z, "rate": rate, "ctrl": self._controls(plant, z, rate)}
+        if plant.tire == "contact":
+            s = distances(plant.layout, self.speed, np.arange(nstep) * self.timestep)
+            run["qfrc"], run["mocap"] = plant.road_controls(s, rate)
+            start = self.road_inputs(plant, road, 1, offset=0.0)[0][0]
+            run["start"] = plant.contact_start(start, run["mocap"][0], rate[0])
+        else:
+            run["start"] = plant.initial_state
+        return run
+
+    def _closed_loop(self, run, controller, command=None):
         """Python stepping loop: ``mj_step1``, the controller on the current state, ``mj_step2``."""
         plant, m, d = self.plant, self.plant.model, self.data
+        z, rate, ctrl = run["z"], run["rate"], run["ctrl"]
         nstep = ctrl.shape[0]
-        mujoco.mj_setState(m, d, plant.start_state(self.road_inputs(plant, self.road, 1, offset=0.0)[0][0]), _STATE)
+        mujoco.mj_setState(m, d, run["start"], _STATE)
         state = VehicleState(plant, d)
         states = np.empty((nstep, plant.initial_state.size))
         sensors = np.empty((nstep, m.nsensordata))
         contact = plant.tire == "contact"
-        if contact:
-            distance = distances(plant.layout, self.speed, np.arange(nstep) * self.timestep)
-            plant.write_road(d, distance[0], np.zeros(plant.nc))
-            plant.settle_treads(d)
-            d.qvel[plant.tread_v] = rate[0]  # each tread starts riding its road surface
         for k in range(nstep):
             if contact:
-                plant.write_road(d, distance[k], rate[k])
+                d.qfrc_applied[:] = run["qfrc"][k]
+                d.mocap_pos[:] = run["mocap"][k].reshape(-1, 3)
             mujoco.mj_step1(m, d)
             state.road, state.road_rate = z[k], rate[k]
             d.ctrl[:] = ctrl[k]
@@ -419,9 +460,18 @@ class Simulator:
         self._check_warnings([d])
         return states, sensors
 
-    def _rollout(self, models, initial_states, ctrl, nthread):
-        datas = [mujoco.MjData(models[0]) for _ in range(nthread)]
-        states, sensors = mujoco.rollout.rollout(models, datas, np.asarray(initial_states), ctrl)
+    def _rollout(self, plants, runs, nthread):
+        """Open-loop runs in one ``mujoco.rollout`` call (contact mode feeds the road forces and mocap too)."""
+        spec = mujoco.mjtState.mjSTATE_CTRL
+        if plants[0].tire == "contact":
+            spec |= mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_MOCAP_POS
+            control = np.stack([np.hstack([r["ctrl"], r["qfrc"], r["mocap"]]) for r in runs])
+        else:
+            control = np.stack([r["ctrl"] for r in runs])
+        datas = [mujoco.MjData(plants[0].model) for _ in range(nthread)]
+        states, sensors = mujoco.rollout.rollout([p.model for p in plants], datas,
+                                                 np.stack([r["start"] for r in runs]), control,
+                                                 control_spec=int(spec))
         self._check_warnings(datas)
         return states, sensors
 
@@ -466,6 +516,8 @@ class Simulator:
     def run_batch(self, duration: float, *, vehicles=None, roads=None, nthread: int | None = None) -> list:
         """Simulate many parameter sets and/or road realizations, open loop, in one ``mujoco.rollout`` call.
 
+        Both tire modes batch (contact mode compiles one model per road, and needs undamped tires).
+
         Parameters
         ----------
         duration : float
@@ -482,9 +534,6 @@ class Simulator:
         list of Trajectory
             One per batch element; a length-1 sequence is broadcast against the other.
         """
-        if self.tire == "contact":
-            raise ParameterError("run_batch needs tire='point': contact mode writes each road body's state before "
-                                 "every step, which mujoco.rollout cannot do")
         vehicles = [self.vehicle] if vehicles is None else list(vehicles)
         roads = [self.road] if roads is None else [RoadInput(r) for r in roads]
         nbatch = max(len(vehicles), len(roads))
@@ -494,16 +543,28 @@ class Simulator:
         for v in vehicles:
             if type(v) is not type(self.vehicle):
                 raise ParameterError(f"vehicles must all be {type(self.vehicle).__name__}, got {type(v).__name__}")
-        plants = [self.plant if v is self.vehicle else _Plant(v, self.timestep) for v in vehicles]
-        plants = plants * nbatch if len(plants) == 1 else plants
+        vehicles = vehicles * nbatch if len(vehicles) == 1 else vehicles
         roads = roads * nbatch if len(roads) == 1 else roads
+        cache = {}
+        plants = [self._plant_for(v, r, cache) for v, r in zip(vehicles, roads)]
+        if self.tire == "contact" and any((p.tire_damping > 0).any() for p in plants):
+            raise ParameterError("run_batch in tire='contact' needs undamped tires (ct = 0; not the 1/8 car): the "
+                                 "contact tire's damper is fed the wheel velocity at every step, in Python")
         nstep = self._nstep(duration)
-        inputs = [self.road_inputs(p, r, nstep) for p, r in zip(plants, roads)]
-        ctrl = np.stack([self._controls(p, z, rate) for p, (z, rate) in zip(plants, inputs)])
+        runs = [self._inputs(p, r, nstep) for p, r in zip(plants, roads)]
         nthread = nthread or os.cpu_count() or 1
-        states, sensors = self._rollout([p.model for p in plants], [p.initial_state for p in plants], ctrl,
-                                        min(nthread, nbatch))
+        states, sensors = self._rollout(plants, runs, min(nthread, nbatch))
         return [self._trajectory(p, r, s, y, nstep) for p, r, s, y in zip(plants, roads, states, sensors)]
+
+    def _plant_for(self, vehicle, road: RoadInput, cache: dict) -> "_Plant":
+        """The compiled plant of a batch element (contact mode: one model per road, with its hfields)."""
+        contact = self.tire == "contact"
+        if vehicle is self.vehicle and (not contact or road is self.road):
+            return self.plant
+        key = (id(vehicle), id(road) if contact else None)
+        if key not in cache:
+            cache[key] = _Plant(vehicle, self.timestep, self.tire, _tracks(road) if contact else None)
+        return cache[key]
 
     # ------------------------------------------------------------------------------------------------ analysis
     def static_state(self) -> dict:

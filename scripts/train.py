@@ -1,0 +1,177 @@
+"""Train a stable-baselines3 agent (SAC, TD3 or PPO) on any registered vv_mujoco environment.
+
+    python scripts/train.py vv_mujoco/QuarterCarActive-v0 --algo sac --steps 200000 --out runs/qc_sac
+
+Settings are chosen for a 2-core CPU machine: 64x64 networks, one torch thread, off-policy updates every 4 steps
+(2 gradient steps each), PPO on 4 serial environments with VecNormalize (saved beside the model). Evaluation runs on
+held-out road seeds (>= vv_mujoco.envs.TRAIN_ROAD_SEEDS, never drawn in training); checkpoints are saved every
+``--checkpoint-freq`` steps; TensorBoard only with ``--tensorboard DIR``. At the end the final policy and the passive
+car are compared on ``--compare`` held-out roads (ISO 2631 a_w, r.m.s. travel, dynamic tire load), and everything is
+written to ``OUT/train.json``. Files in OUT: ``model.zip``, ``vecnormalize.pkl`` (PPO), ``best_model.zip``,
+``evaluations.npz``, ``checkpoints/``, ``train.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np  # noqa: E402
+
+ALGOS = ("sac", "td3", "ppo")
+EVAL_SEED_OFFSET = None  # set from vv_mujoco.envs.TRAIN_ROAD_SEEDS
+
+
+def _algo_settings(algo: str, args) -> dict:
+    """Hyperparameters per algorithm: small networks and infrequent updates, fast on 2 CPU cores."""
+    net = dict(net_arch=[64, 64])
+    if algo == "sac":
+        return dict(policy_kwargs=net, batch_size=128, train_freq=4, gradient_steps=2, learning_starts=2000,
+                    buffer_size=min(args.steps, 300_000), learning_rate=3e-4, gamma=0.98, tau=0.005)
+    if algo == "td3":
+        return dict(policy_kwargs=net, batch_size=128, train_freq=4, gradient_steps=2, learning_starts=2000,
+                    buffer_size=min(args.steps, 300_000), learning_rate=1e-3, gamma=0.98)
+    return dict(policy_kwargs=dict(net_arch=dict(pi=[64, 64], vf=[64, 64])), n_steps=1024, batch_size=256,
+                n_epochs=5, learning_rate=3e-4, gamma=0.99, gae_lambda=0.95, ent_coef=0.0)
+
+
+def held_out_seeds(count: int) -> list[int]:
+    """Road seeds never drawn in training."""
+    from vv_mujoco.envs import TRAIN_ROAD_SEEDS
+
+    return [TRAIN_ROAD_SEEDS + i for i in range(count)]
+
+
+def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> dict:
+    """Mean ride metrics of the learned policy and of the passive car on the same held-out roads."""
+    import gymnasium as gym
+
+    from vv_mujoco.envs.policies import make_policy, run_episode
+
+    keys = ("a_w", "travel_rms", "dynamic_tire_load", "separation_fraction", "bump_stop_strikes", "reward")
+    env = gym.make(env_id, **(env_kwargs or {}))
+    results = {}
+
+    class Learned:
+        def step(self, env, obs):
+            x = obs if norm is None else norm.normalize_obs(obs[None])[0]
+            action, _ = model.predict(x, deterministic=True)
+            return env.step(action)
+
+    for name, policy in (("passive", make_policy("passive", env)), ("learned", Learned())):
+        rows = []
+        for seed in seeds:
+            info, _ = run_episode(env, policy, seed=seed, options={"road_seed": seed})
+            m = info["episode_metrics"]
+            row = {}
+            for key in keys:
+                vals = [v for k, v in m.items() if k == key or (k.startswith(key + "_") and key != "a_w"
+                                                                 and not k.startswith("a_w"))]
+                row[key] = float(np.mean(vals)) if vals else float("nan")
+            rows.append(row)
+        results[name] = {key: float(np.mean([r[key] for r in rows])) for key in keys}
+    env.close()
+    results["change_percent"] = {k: 100.0 * (results["learned"][k] / results["passive"][k] - 1.0)
+                                 for k in ("a_w", "travel_rms", "dynamic_tire_load") if results["passive"][k]}
+    return results
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("env_id", help="a registered id, e.g. vv_mujoco/QuarterCarActive-v0")
+    parser.add_argument("--algo", choices=ALGOS, default="sac")
+    parser.add_argument("--steps", type=int, default=100_000, help="environment steps of training")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", default=None, help="output folder (default runs/<env>_<algo>_s<seed>)")
+    parser.add_argument("--n-envs", type=int, default=None, help="parallel envs (default 1, PPO 4)")
+    parser.add_argument("--eval-freq", type=int, default=10_000, help="steps between evaluations (0: none)")
+    parser.add_argument("--eval-episodes", type=int, default=5, help="held-out roads per evaluation")
+    parser.add_argument("--checkpoint-freq", type=int, default=50_000, help="steps between checkpoints (0: none)")
+    parser.add_argument("--compare", type=int, default=10, help="held-out roads for the final passive comparison")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads")
+    parser.add_argument("--noise", type=float, default=0.05, help="TD3 Gaussian action noise (std, action units)")
+    parser.add_argument("--tensorboard", default=None, help="TensorBoard log folder (off by default)")
+    parser.add_argument("--progress", action="store_true", help="show a progress bar (tqdm + rich)")
+    parser.add_argument("--verbose", type=int, default=0)
+    args = parser.parse_args(argv)
+
+    import gymnasium as gym
+    import torch
+    from stable_baselines3 import PPO, SAC, TD3
+    from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.noise import NormalActionNoise
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    import vv_mujoco  # noqa: F401  (registers the environments)
+
+    if args.env_id not in gym.registry:
+        ids = sorted(i for i in gym.registry if i.startswith("vv_mujoco/"))
+        print(f"train.py: error: unknown environment {args.env_id!r}; registered: {ids}", file=sys.stderr)
+        return 2
+    torch.set_num_threads(max(1, args.threads))
+    algo = args.algo
+    out = Path(args.out or f"runs/{args.env_id.split('/')[-1]}_{algo}_s{args.seed}")
+    out.mkdir(parents=True, exist_ok=True)
+    n_envs = args.n_envs or (4 if algo == "ppo" else 1)
+    normalize = algo == "ppo"
+
+    env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed)
+    eval_env = make_vec_env(args.env_id, n_envs=1, seed=args.seed + 1,
+                            env_kwargs={"road_seeds": held_out_seeds(args.eval_episodes)})
+    if normalize:
+        env = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=0.99)
+        eval_env = VecNormalize(eval_env, norm_obs=True, norm_reward=False, training=False)
+    settings = _algo_settings(algo, args)
+    cls = {"sac": SAC, "td3": TD3, "ppo": PPO}[algo]
+    if algo == "td3":
+        n_act = env.action_space.shape[0]
+        settings["action_noise"] = NormalActionNoise(np.zeros(n_act), args.noise * np.ones(n_act))
+    model = cls("MlpPolicy", env, seed=args.seed, device="cpu", verbose=args.verbose,
+                tensorboard_log=args.tensorboard, **settings)
+    callbacks = []
+    if args.eval_freq > 0:
+        callbacks.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
+                                      eval_freq=max(1, args.eval_freq // n_envs), best_model_save_path=str(out),
+                                      log_path=str(out), deterministic=True, verbose=args.verbose))
+    if args.checkpoint_freq > 0:
+        callbacks.append(CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs),
+                                            save_path=str(out / "checkpoints"), name_prefix="model",
+                                            save_vecnormalize=normalize))
+    start = time.perf_counter()
+    model.learn(total_timesteps=args.steps, callback=callbacks, progress_bar=args.progress)
+    wall = time.perf_counter() - start
+    model.save(out / "model.zip")
+    norm = None
+    if normalize:
+        env.save(str(out / "vecnormalize.pkl"))
+        norm = env
+    record = {"env_id": args.env_id, "algo": algo, "steps": args.steps, "seed": args.seed, "n_envs": n_envs,
+              "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
+              "steps_per_second": args.steps / wall, "torch_threads": args.threads,
+              "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}
+    if args.compare > 0:
+        seeds = held_out_seeds(args.eval_episodes + args.compare)[args.eval_episodes:]
+        record["comparison"] = compare_with_passive(args.env_id, model, norm, seeds)
+    (out / "train.json").write_text(json.dumps(record, indent=2, default=str))
+    print(f"trained {algo} on {args.env_id} for {args.steps} steps in {wall:.0f} s "
+          f"({args.steps / wall:.0f} steps/s) -> {out / 'model.zip'}")
+    if "comparison" in record:
+        c = record["comparison"]
+        print(f"{'':10}{'a_w [m/s2]':>12}{'travel [m]':>12}{'tire load':>12}")
+        for name in ("passive", "learned"):
+            r = c[name]
+            print(f"{name:10}{r['a_w']:12.4f}{r['travel_rms']:12.5f}{r['dynamic_tire_load']:12.4f}")
+        ch = c["change_percent"]
+        print(f"{'change %':10}{ch['a_w']:12.1f}{ch['travel_rms']:12.1f}{ch['dynamic_tire_load']:12.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,370 @@
+"""Gymnasium environments: the registry from envs/*.toml, API conformance, determinism, exact agreement with the
+Simulator, the LQR cost against its analytic value, episode end, spec validation and rendering."""
+
+import os
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import vv_mujoco as vv
+from vv_mujoco.control import LQR
+from vv_mujoco.envs import ENTRY_POINT, SpecError, available_specs, load_spec, registered_ids
+from vv_mujoco.envs.policies import ZeroOrderHold, make_policy, run_episode
+from vv_mujoco.envs.suspension import REWARD_TERMS, SuspensionEnv
+from vv_mujoco.metrics import ride_metrics
+
+IDS = registered_ids()
+LINEAR_ROAD = {"road": {"classes": ["B"], "speed": 20.0, "events": []}}  # no lift-off, no bump-stop strike
+
+
+def test_every_shipped_spec_is_registered_and_valid():
+    """Asserts every spec file of envs/ validates and is registered under vv_mujoco/ with the env entry point."""
+    assert len(available_specs()) == len(IDS) >= 6
+    for name in available_specs():
+        config = load_spec(name)
+        assert config.id.startswith("vv_mujoco/") and config.id in gym.registry
+        spec = gym.spec(config.id)
+        assert spec.entry_point == ENTRY_POINT and spec.max_episode_steps == config.max_episode_steps
+    kinds = {(type(load_spec(n).vehicle_factory()()).__name__, load_spec(n).actuator["type"]) for n in available_specs()}
+    assert {("QuarterCar", "active"), ("QuarterCar", "semi_active"), ("BicycleCar", "active"), ("HalfCar", "active"),
+            ("FullCar", "active")} <= kinds
+    assert any(load_spec(n).observation["preview_points"] > 0 for n in available_specs())
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_gymnasium_and_sb3_check_env_pass_without_warnings(env_id):
+    """Asserts gymnasium's and stable-baselines3's check_env raise no error and no warning."""
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gym.make(env_id).unwrapped)
+        sb3_check_env(gym.make(env_id), warn=True)
+        if env_id == "vv_mujoco/HalfCarActive-v0":  # once with rendering (the checker then renders too)
+            check_env(gym.make(env_id, render_mode="rgb_array", width=160, height=120).unwrapped)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_thousand_random_steps_stay_in_the_observation_space(env_id):
+    """Asserts 1000 random steps give finite float32 observations inside the space, finite rewards equal to the sum
+    of the info terms, and truncation exactly at the episode length."""
+    env = gym.make(env_id)
+    env.action_space.seed(0)
+    obs, info = env.reset(seed=0)
+    assert {"road_class", "speed", "road_seed"} <= set(info)
+    steps = 0
+    for _ in range(1000):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        steps += 1
+        assert obs.dtype == np.float32 and env.observation_space.contains(obs)
+        assert np.isfinite(reward)
+        assert reward == sum(info[f"reward_{t}"] for t in REWARD_TERMS)
+        if terminated or truncated:
+            assert "episode_metrics" in info and np.isfinite(info["episode_metrics"]["reward"])
+            assert truncated == (steps == env.spec.max_episode_steps)
+            obs, info = env.reset()
+            steps = 0
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_same_seed_gives_identical_trajectories(env_id):
+    """Asserts two environments with the same seed and actions give bit-identical observations, rewards and infos,
+    and a different seed a different road."""
+    def rollout(seed):
+        env = gym.make(env_id)
+        env.action_space.seed(seed)
+        out = [env.reset(seed=seed)[0]]
+        for _ in range(150):
+            obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+            out.append((obs, reward, terminated, truncated, {k: v for k, v in info.items()}))
+        return out
+
+    a, b, c = rollout(7), rollout(7), rollout(8)
+    assert np.array_equal(a[0], b[0])
+    for x, y in zip(a[1:], b[1:]):
+        assert np.array_equal(x[0], y[0]) and x[1:4] == y[1:4] and x[4] == y[4]
+    assert any(not np.array_equal(x[0], z[0]) for x, z in zip(a[1:], c[1:]))
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_env_pickles_mid_episode_and_continues_identically(env_id):
+    """Asserts a pickled environment (mid-episode) continues exactly like the original."""
+    env = gym.make(env_id)
+    env.reset(seed=3)
+    actions = np.random.default_rng(0).uniform(-1, 1, (60, env.action_space.shape[0])).astype(np.float32)
+    for a in actions[:30]:
+        env.step(a)
+    clone = pickle.loads(pickle.dumps(env))
+    for a in actions[30:]:
+        o1, r1, *_ = env.step(a)
+        o2, r2, *_ = clone.step(a)
+        assert np.array_equal(o1, o2) and r1 == r2
+
+
+def test_gymnasium_make_vec_and_sb3_make_vec_env_step():
+    """Asserts gymnasium.make_vec (sync) and SB3's make_vec_env build and step batches of the environment."""
+    from stable_baselines3.common.env_util import make_vec_env
+
+    venv = gym.make_vec("vv_mujoco/QuarterCarActive-v0", num_envs=2, vectorization_mode="sync")
+    obs, _ = venv.reset(seed=0)
+    obs, reward, terminated, truncated, info = venv.step(venv.action_space.sample())
+    assert obs.shape == (2, 14) and reward.shape == (2,) and "reward_comfort" in info
+    venv.close()
+    senv = make_vec_env("vv_mujoco/FullCarActive-v0", n_envs=2, seed=0)
+    obs = senv.reset()
+    obs, reward, done, info = senv.step(np.zeros((2, 4), dtype=np.float32))
+    assert obs.shape == (2, 32) and len(info) == 2
+    senv.close()
+
+
+def _simulator_for(env):
+    base = env.unwrapped
+    return vv.Simulator(base.vehicle, base.road, base.speed, timestep=base.physics_dt)
+
+
+@pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0",
+                                    "vv_mujoco/QuarterCarSemiActive-v0"])
+def test_passive_episode_reproduces_simulator_run_metrics_exactly(env_id):
+    """Asserts a passive episode (zero force, or the damping cs) has exactly the ride metrics of Simulator.run on
+    the same road, speed and timestep, and a bit-identical trajectory."""
+    env = gym.make(env_id)
+    info, _ = run_episode(env, make_policy("passive", env), seed=11)
+    base = env.unwrapped
+    reference = _simulator_for(env).run(base.max_episode_steps * base.dt)
+    assert info["episode_metrics"] | ride_metrics(reference, travel_limit=0.08) == info["episode_metrics"]
+    assert np.array_equal(base.trajectory().suspension_travel, reference.suspension_travel)
+
+
+@pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/BicycleCarActive-v0",
+                                    "vv_mujoco/FullCarActive-v0"])
+def test_skyhook_episode_reproduces_simulator_run_with_zero_order_hold_exactly(env_id):
+    """Asserts a skyhook episode equals Simulator.run with the same controller held over each control period (and
+    clipped to the force limit): identical metrics and a bit-identical trajectory."""
+    env = gym.make(env_id)
+    policy = make_policy("skyhook", env)
+    info, _ = run_episode(env, policy, seed=5)
+    base = env.unwrapped
+    held = ZeroOrderHold(policy.controller, base.frame_skip, clip=base.config.actuator["force_limit"])
+    reference = _simulator_for(env).run(base.max_episode_steps * base.dt, controller=held)
+    expected = ride_metrics(reference, travel_limit=0.08)
+    assert {k: info["episode_metrics"][k] for k in expected} == expected
+    assert np.array_equal(base.trajectory().actuator_force, reference.actuator_force)
+    assert np.abs(reference.actuator_force).max() > 10.0  # the controller did act
+
+
+def test_lqr_average_cost_matches_the_analytic_lqr_cost():
+    """Asserts the LQR policy's mean cost over 60 s episodes on a class B road at 20 m/s (no lift-off) is within
+    2 % of LQR.expected_cost (Riccati gain, spectral Lyapunov-equivalent integral over the same ISO band). The
+    residual is the 100 Hz zero-order hold and the 1 ms integration (about +1 % here)."""
+    env = gym.make("vv_mujoco/QuarterCarActive-v0", overrides={**LINEAR_ROAD, "timing": {"episode_seconds": 60.0},
+                                                                "actuator": {"force_limit": 1e5}})
+    base = env.unwrapped
+    policy = make_policy("lqr", env)
+    lqr = policy.controller
+    costs = []
+    for seed in (0, 1):
+        info, _ = run_episode(env, policy, seed=seed)
+        assert info["episode_metrics"]["separation_fraction"] == 0.0 and info["episode_metrics"]["travel_use"] < 1
+        tr = base.trajectory()
+        keep = tr.t >= 2.0  # the start transient of the road's first slope
+        series = {"body_accel": tr.body_accel, "suspension_travel": tr.suspension_travel[:, 0],
+                  "tire_deflection": (tr.tire_force[:, 0] - tr.static_tire_force[0]) / base.vehicle.kt,
+                  "force": tr.actuator_force[:, 0]}
+        costs.append(sum(lqr.term_weights[k] * np.mean(v[keep] ** 2) for k, v in series.items()))
+    expected = lqr.expected_cost(vv.RoadPSD.iso8608("B", n_min=0.011, n_max=2.83), 20.0)
+    assert np.mean(costs) == pytest.approx(expected, rel=0.02)
+    assert lqr.expected_cost(vv.RoadPSD.iso8608("B", n_min=0.011, n_max=2.83), 20.0, passive=True) > expected
+
+
+def test_comfort_reward_is_the_episode_a_w_of_the_metrics():
+    """Asserts the comfort terms of an episode sum to -steps x a_w^2, a_w from metrics.ride_metrics (the same Wk
+    filter at the physics rate, from rest), and the weighted_accel observation is that filter's state."""
+    env = gym.make("vv_mujoco/QuarterCarActive-v0")
+    env.reset(seed=9)
+    env.action_space.seed(9)
+    total = 0.0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        total += info["reward_comfort"]
+        if terminated or truncated:
+            break
+    a_w = info["episode_metrics"]["a_w"]
+    assert total == pytest.approx(-info["episode_metrics"]["steps"] * a_w**2, rel=1e-9)
+    base = env.unwrapped
+    names = base.observation_names
+    state = obs[names.index("weighted_accel_state0"):names.index("weighted_accel_state7") + 1]
+    expected = np.clip(0.2 * base._filter.input_normal @ base._fbuf[base.frame_skip:], -10.0, 10.0)
+    np.testing.assert_allclose(state, expected, rtol=1e-6, atol=1e-6)
+
+
+def test_semi_active_constant_damping_equals_a_car_with_that_damper():
+    """Asserts commanding a constant damping c gives the trajectory of the same car with cs = c (the damper law is
+    applied at every physics step), to round-off."""
+    env = gym.make("vv_mujoco/QuarterCarSemiActive-v0", overrides=LINEAR_ROAD)
+    env.reset(seed=2)
+    base = env.unwrapped
+    for _ in range(300):
+        env.unwrapped.step_command([2500.0])
+    import dataclasses
+
+    car = dataclasses.replace(base.vehicle, cs=2500.0)
+    reference = vv.Simulator(car, base.road, base.speed, timestep=base.physics_dt).run(3.0)
+    np.testing.assert_allclose(base.trajectory().body_accel, reference.body_accel, rtol=0, atol=1e-9)
+
+
+def test_active_force_and_action_mapping():
+    """Asserts action 1 commands +force_limit (3 kN), actions are clipped, and a first-order lag follows
+    1 - exp(-t/tau) within 1e-9 (MuJoCo filterexact)."""
+    env = gym.make("vv_mujoco/QuarterCarActive-v0", overrides=LINEAR_ROAD)
+    env.reset(seed=0)
+    env.step(np.array([3.0], dtype=np.float32))
+    assert np.all(env.unwrapped.trajectory().actuator_force == 3000.0)
+    lag = gym.make("vv_mujoco/QuarterCarActiveLag-v0", overrides=LINEAR_ROAD)
+    lag.reset(seed=0)
+    for _ in range(5):
+        obs, *_ = lag.step(np.array([1.0], dtype=np.float32))
+    force = lag.unwrapped.trajectory().actuator_force[:, 0]
+    t = np.arange(force.size) * 1e-3
+    np.testing.assert_allclose(force, 3000.0 * -np.expm1(-t / 0.02), rtol=0, atol=1e-9)
+    assert obs[-1] == 1.0  # the previous action is observed
+
+
+def test_preview_observation_is_the_road_ahead_of_the_wheel():
+    """Asserts the preview entries are the road heights 0.25-2 m ahead of the wheel relative to the road under it
+    (scaled by 20)."""
+    env = gym.make("vv_mujoco/QuarterCarActivePreview-v0")
+    obs, _ = env.reset(seed=4)
+    for _ in range(50):
+        obs, *_ = env.step(np.zeros(1, dtype=np.float32))
+    base = env.unwrapped
+    s = base.speed * 50 * base.dt
+    ahead = s + 0.25 * np.arange(1, 9)
+    expected = 20.0 * (base.road(ahead) - base.road(s))
+    np.testing.assert_allclose(obs[-8:], expected, rtol=1e-5, atol=1e-6)
+    assert base.observation_names[-1] == "preview8"
+
+
+def test_full_state_observation_option():
+    """Asserts observation.signals = ["state"] gives the twin's coordinates, rates and road heights at the control
+    instant (scaled), zero at the start."""
+    env = gym.make("vv_mujoco/FullCarActive-v0", overrides={"observation": {"signals": ["state"]}})
+    obs, _ = env.reset(seed=0)
+    base = env.unwrapped
+    assert obs.shape == (2 * 7 + 4,) and np.abs(obs).max() < 1e-9
+    for _ in range(20):
+        obs, *_ = env.step(np.zeros(4, dtype=np.float32))
+    state = base.vehicle_state()
+    np.testing.assert_allclose(obs[:7], 20 * state.q, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(obs[7:14], 2 * state.qdot, rtol=1e-5, atol=1e-6)
+
+
+def test_bump_stop_strike_terminates_with_the_remaining_steps_penalty():
+    """Asserts a travel beyond limits.bump_stop terminates the episode with penalty x (1 + steps left)."""
+    env = gym.make("vv_mujoco/QuarterCarActive-v0", overrides={**LINEAR_ROAD, "limits": {"bump_stop": 0.02,
+                                                                                         "terminate": True}})
+    env.reset(seed=0)
+    for k in range(1, 1001):
+        obs, reward, terminated, truncated, info = env.step(np.array([1.0], dtype=np.float32))
+        if terminated:
+            break
+    assert terminated and not truncated and info["bump_stop_strike"] and info["travel_max"] > 0.02
+    assert info["reward_penalty"] == -10.0 * (1 + 1000 - k)
+    assert info["episode_metrics"]["bump_stop_strikes"] == 1
+    with pytest.raises(gym.error.ResetNeeded):
+        env.unwrapped.step(np.zeros(1, dtype=np.float32))
+
+
+def test_diverging_simulation_terminates_with_a_finite_observation():
+    """Asserts a blow-up (a NaN injected into the state the next step starts from; MuJoCo warns and resets) ends
+    the episode as diverged with the last finite observation, a finite reward and the termination penalty."""
+    env = gym.make("vv_mujoco/QuarterCarActive-v0")
+    env.reset(seed=0)
+    base = env.unwrapped
+    for _ in range(10):
+        last, *_ = env.step(np.zeros(1, dtype=np.float32))
+    base._states[0, 10 * base.frame_skip - 1, 1:3] = np.nan
+    obs, reward, terminated, truncated, info = env.step(np.zeros(1, dtype=np.float32))
+    assert terminated and info["diverged"] and info["episode_metrics"]["diverged"]
+    assert np.array_equal(obs, last) and np.isfinite(obs).all()
+    assert reward == -10.0 * (1 + 1000 - 11)
+
+
+def test_user_spec_file_and_vehicle_randomization(tmp_path):
+    """Asserts vv.make_env builds an env from a user's TOML file, and vehicle randomization is seeded: the same
+    seed gives the same car, another seed another car, each within the spec's range."""
+    path = tmp_path / "my_env.toml"
+    path.write_text('id = "mine/Bus-v0"\n[vehicle]\npreset = "bus_quarter_car"\nrandomize = { ms = 0.2 }\n'
+                    '[actuator]\nforce_limit = 5000.0\n[timing]\nepisode_seconds = 2.0\n')
+    env = vv.make_env(str(path))
+    assert env.spec.max_episode_steps == 200
+    masses = []
+    for seed in (1, 1, 2):
+        env.reset(seed=seed)
+        masses.append(env.unwrapped.vehicle.ms)
+    assert masses[0] == masses[1] != masses[2] and all(2000 <= m <= 3000 for m in masses)
+    obs, *_ = env.step(env.action_space.sample())
+    assert env.observation_space.contains(obs)
+
+
+@pytest.mark.parametrize("table, match", [
+    ({"vehicle": {"preset": "no_such_car"}}, r"vehicle.preset must be one of"),
+    ({"road": {"classes": ["Z"]}}, r"road.classes\[0\] must be one of"),
+    ({"road": {"speed": 0.0}}, r"road.speed must be a number in \(0"),
+    ({"road": {"speed": [30.0, 10.0]}}, r"road.speed must be a \[low, high\] range"),
+    ({"observation": {"signals": ["body_acel"]}}, r"did you mean 'body_accel'"),
+    ({"timing": {"control_hz": 300}}, r"timing.control_hz must divide physics_hz = 1000"),
+    ({"timing": {"episode_seconds": 0.005}}, r"timing.episode_seconds must be a whole number"),
+    ({"actuator": {"type": "semi_active", "c_min": 100.0}}, r"actuator.c_max is required"),
+    ({"actuator": {"type": "semi_active", "c_min": 10.0, "c_max": 5.0}}, r"actuator.c_max must be > c_min"),
+    ({"actuator": {"force_limit": -1.0}}, r"actuator.force_limit must be a number in \(0"),
+    ({"reward": {"tire_lod": 1.0}}, r"reward.tire_lod is not a known key.*did you mean 'tire_load'"),
+    ({"limits": {"bump_stop": 0.0}}, r"limits.bump_stop must be"),
+    ({"road": {"events": [{"type": "Bump", "height": 0.1}]}}, r"road.events\[0\].type must be one of"),
+    ({"road": {"events": [{"type": "Pothole", "height": 0.1}]}}, r"road.events\[0\].height does not apply"),
+    ({"road": {"events": [{"type": "CosineBump", "height": 0.1, "start": -1.0}]}}, r"road.events\[0\].start must be"),
+    ({"extra": 1}, r"extra is not a known key"),
+])
+def test_spec_errors_name_the_field_and_the_allowed_range(table, match):
+    """Asserts malformed specs raise SpecError naming the field and what is allowed."""
+    raw = {"id": "test/Bad-v0", "vehicle": {"preset": "passenger_quarter_car"}}
+    for key, value in table.items():
+        raw[key] = {**raw.get(key, {}), **value} if isinstance(value, dict) else value
+    with pytest.raises(SpecError, match=match):
+        load_spec(raw)
+
+
+def test_unknown_spec_names_the_shipped_ones():
+    """Asserts an unknown spec name raises FileNotFoundError with the shipped names and a close match."""
+    with pytest.raises(FileNotFoundError, match="Did you mean 'quarter_car_active'"):
+        load_spec("quarter_car_activ")
+
+
+@pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0"])
+def test_rgb_frames_are_nonempty_and_change_as_the_car_moves(env_id):
+    """Asserts render_mode='rgb_array' gives (height, width, 3) uint8 frames with the road drawn, changing as the car
+    drives."""
+    env = gym.make(env_id, render_mode="rgb_array", width=240, height=180)
+    env.reset(seed=1)
+    frames = [env.render()]
+    for _ in range(4):
+        for _ in range(10):
+            env.step(env.action_space.sample())
+        frames.append(env.render())
+    env.close()
+    assert frames[0].shape == (180, 240, 3) and frames[0].dtype == np.uint8
+    assert all(f.std() > 5 for f in frames)
+    assert min(np.abs(a.astype(int) - b.astype(int)).mean() for a, b in zip(frames, frames[1:])) > 0.05
+    assert os.environ["MUJOCO_GL"] in ("egl", "osmesa", "glfw")
+
+
+def test_env_class_rejects_a_bad_render_mode_and_reset_options():
+    """Asserts a bad render_mode or reset option raises ParameterError naming what is allowed."""
+    with pytest.raises(vv.ParameterError, match="render_mode"):
+        SuspensionEnv("quarter_car_active", render_mode="human")
+    env = SuspensionEnv("quarter_car_active")
+    with pytest.raises(vv.ParameterError, match="reset options"):
+        env.reset(options={"sped": 3})

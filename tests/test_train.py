@@ -1,0 +1,63 @@
+"""Training smoke tests: scripts/train.py on stable-baselines3 saves a policy that `vv-mujoco rollout` plays back."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vv_mujoco import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _train_script():
+    spec = importlib.util.spec_from_file_location("vv_train", ROOT / "scripts" / "train.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, capsys):
+    """Asserts 3000 SAC steps on the quarter car write the model, evaluations on held-out roads, checkpoints and a
+    passive comparison, and that `vv-mujoco rollout PATH.zip` runs the saved policy and prints its metrics."""
+    out = tmp_path / "sac"
+    args = ["vv_mujoco/QuarterCarActive-v0", "--algo", "sac", "--steps", "3000", "--eval-freq", "1500",
+            "--eval-episodes", "1", "--checkpoint-freq", "1500", "--compare", "1", "--out", str(out)]
+    assert _train_script().main(args) == 0
+    record = json.loads((out / "train.json").read_text())
+    assert record["algo"] == "sac" and record["settings"]["train_freq"] == 4
+    assert record["settings"]["policy_kwargs"]["net_arch"] == [64, 64]
+    assert set(record["comparison"]) == {"passive", "learned", "change_percent"}
+    assert (out / "model.zip").is_file() and (out / "evaluations.npz").is_file()
+    assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["model_1500_steps.zip", "model_3000_steps.zip"]
+    evaluations = np.load(out / "evaluations.npz")
+    assert list(evaluations["timesteps"]) == [1500, 3000]
+    metrics = tmp_path / "metrics.json"
+    assert cli.main(["rollout", "vv_mujoco/QuarterCarActive-v0", "--policy", str(out / "model.zip"),
+                     "--seconds", "2", "--json", str(metrics)]) == 0
+    played = json.loads(metrics.read_text())
+    assert played["steps"] == 200 and np.isfinite(played["a_w"]) and "a_w" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_ppo_saves_vecnormalize_statistics_with_the_model(tmp_path):
+    """Asserts PPO trains with VecNormalize, saves its statistics beside the model, and rollout loads both."""
+    out = tmp_path / "ppo"
+    args = ["vv_mujoco/QuarterCarActive-v0", "--algo", "ppo", "--steps", "4096", "--eval-freq", "0",
+            "--checkpoint-freq", "0", "--compare", "0", "--out", str(out)]
+    assert _train_script().main(args) == 0
+    assert (out / "vecnormalize.pkl").is_file()
+    from vv_mujoco.envs.policies import load_sb3
+
+    model, norm = load_sb3(out / "model.zip")
+    assert norm is not None and norm.obs_rms.mean.shape == (14,)
+    assert cli.main(["rollout", "vv_mujoco/QuarterCarActive-v0", "--policy", str(out / "model.zip"),
+                     "--seconds", "1"]) == 0
+
+
+def test_train_script_rejects_an_unknown_environment(capsys):
+    """Asserts an unknown id exits 2 and lists the registered vv_mujoco ids."""
+    assert _train_script().main(["vv_mujoco/NoSuchCar-v0", "--steps", "10"]) == 2
+    assert "vv_mujoco/QuarterCarActive-v0" in capsys.readouterr().err

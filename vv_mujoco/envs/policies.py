@@ -1,0 +1,224 @@
+"""Policies for the suspension environments: model-based controllers of :mod:`vv_mujoco.control` and saved
+stable-baselines3 models, behind one interface, plus the zero-order hold that makes a :class:`vv_mujoco.Simulator`
+run see a controller exactly as an environment does.
+
+A policy is an object with ``step(env, obs)``, which advances the environment one control step and returns what
+``env.step`` returns; :func:`run_episode` runs one. Model-based controllers read the exact
+:meth:`SuspensionEnv.vehicle_state <vv_mujoco.envs.suspension.SuspensionEnv.vehicle_state>` and command physical
+forces or damping through ``step_command`` (float64, no action quantization); learned policies map observations to
+actions.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .._checks import ParameterError
+
+__all__ = ["ZeroOrderHold", "ControllerPolicy", "SB3Policy", "make_policy", "as_policy", "run_episode",
+           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "load_sb3"]
+
+MODEL_POLICIES = ("passive", "skyhook", "lqr")
+"""Names of the model-based policies of :func:`make_policy`."""
+
+DEFAULT_SKYHOOK = 8.0
+"""Skyhook damping per unit of the sprung mass over each corner [N s/m per kg] (3 kN s/m for the 375 kg passenger
+quarter car, about critical damping of its body mode)."""
+
+
+class ZeroOrderHold:
+    """Hold a controller's output for ``every`` calls: what an environment does at its control rate.
+
+    :class:`vv_mujoco.Simulator` calls its controller at every physics step; wrapped, the controller is evaluated
+    at steps 0, every, 2 every, ... and its output held in between, so a Simulator run with the environment's
+    timestep reproduces an environment episode exactly.
+
+    Parameters
+    ----------
+    controller : callable
+        ``controller(t, state) -> forces``.
+    every : int
+        Physics steps per control period (the environment's ``frame_skip``), >= 1.
+    clip : float, optional
+        Clip the held force to +-clip [N] (the environment's ``force_limit``).
+    """
+
+    def __init__(self, controller, every: int, *, clip: float | None = None):
+        if not isinstance(every, (int, np.integer)) or every < 1:
+            raise ParameterError(f"every must be an int >= 1 (physics steps per control period), got {every!r}")
+        self.controller, self.every, self.clip = controller, int(every), clip
+        self._calls, self._held = 0, None
+
+    def __call__(self, t, state):
+        if self._calls % self.every == 0:
+            u = np.asarray(self.controller(t, state), dtype=float)
+            self._held = np.clip(u, -self.clip, self.clip) if self.clip is not None else u
+        self._calls += 1
+        return self._held
+
+
+def _sprung_share(vehicle) -> np.ndarray:
+    """Sprung mass carried by each corner [kg] (static spring loads over g)."""
+    from ..linear import LinearModel
+    from ..mjcf import element
+    from ..params import GRAVITY
+
+    lm = LinearModel(vehicle)
+    loads = lm.static_loads()
+    return np.array([loads[element("spring", c)] / GRAVITY for c in lm.layout.corner_names])
+
+
+class ControllerPolicy:
+    """A controller of :mod:`vv_mujoco.control` driving an environment through ``step_command``.
+
+    Active environments get the controller's forces [N]; semi-active ones its ``damping(t, state)`` [N s/m].
+    """
+
+    def __init__(self, controller, name: str = "controller"):
+        self.controller, self.name = controller, name
+
+    def command(self, env, obs):
+        base = env.unwrapped
+        state = base.vehicle_state()
+        if base.active:
+            return np.asarray(self.controller(base.time, state), dtype=float)
+        if not hasattr(self.controller, "damping"):
+            raise ParameterError(f"policy {self.name!r} has no damping(t, state) for a semi-active environment")
+        return np.asarray(self.controller.damping(base.time, state), dtype=float)
+
+    def step(self, env, obs):
+        return env.unwrapped.step_command(self.command(env, obs))
+
+
+class _Passive:
+    """Zero active force, or the passive damping ``cs`` of a semi-active damper."""
+
+    def __init__(self, env):
+        self.cs = env.unwrapped._p.cs.copy()
+
+    def __call__(self, t, state):
+        return np.zeros(self.cs.size)
+
+    def damping(self, t, state):
+        return self.cs
+
+
+def make_policy(name: str, env, **options):
+    """A model-based policy for ``env``: ``"passive"``, ``"skyhook"`` or ``"lqr"``.
+
+    ``skyhook``: :class:`vv_mujoco.control.Skyhook`, ``c_sky`` (default :data:`DEFAULT_SKYHOOK` x sprung mass per
+    corner) in active mode, or the continuous semi-active mode within the environment's damping range. ``lqr``:
+    :class:`vv_mujoco.control.LQR` with ``weights`` (default :data:`vv_mujoco.control.DEFAULT_LQR_WEIGHTS`),
+    active environments only.
+    """
+    from .. import control
+
+    base = env.unwrapped
+    vehicle = base.vehicle
+    if name == "passive":
+        return ControllerPolicy(_Passive(env), name)
+    if name == "skyhook":
+        c_sky = options.get("c_sky", DEFAULT_SKYHOOK * _sprung_share(vehicle))
+        if base.active:
+            return ControllerPolicy(control.Skyhook(c_sky, vehicle=vehicle), name)
+        act = base.config.actuator
+        return ControllerPolicy(control.Skyhook(c_sky, mode="continuous", vehicle=vehicle, c_min=act["c_min"],
+                                                c_max=act["c_max"]), name)
+    if name == "lqr":
+        if not base.active:
+            raise ParameterError("policy 'lqr' needs an active actuator; this environment is semi-active")
+        return ControllerPolicy(control.LQR(vehicle, options.get("weights")), name)
+    raise ParameterError(f"policy must be one of {list(MODEL_POLICIES)} or a path to a saved model (.zip), "
+                         f"got {name!r}")
+
+
+def load_sb3(path):
+    """Load a stable-baselines3 model saved by ``scripts/train.py`` and the VecNormalize statistics beside it.
+
+    Returns ``(model, obs_rms_normalizer or None)``; the algorithm is read from ``train.json`` beside the zip, or
+    tried in turn (SAC, TD3, PPO).
+    """
+    import json
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"saved model {str(path)!r} does not exist")
+    try:
+        import stable_baselines3 as sb3
+    except ImportError as error:
+        raise ParameterError("loading a saved policy needs stable-baselines3: pip install 'vv_mujoco[rl]'") from error
+    algos = {"sac": sb3.SAC, "td3": sb3.TD3, "ppo": sb3.PPO}
+    meta_file = path.parent / "train.json"
+    order = list(algos)
+    if meta_file.is_file():
+        algo = json.loads(meta_file.read_text()).get("algo")
+        if algo in algos:
+            order = [algo]
+    model, error = None, None
+    for algo in order:
+        try:
+            model = algos[algo].load(str(path), device="cpu")
+            break
+        except Exception as exc:  # a zip of another algorithm
+            error = exc
+    if model is None:
+        raise ParameterError(f"{path} is not a SAC, TD3 or PPO model saved by stable-baselines3 ({error})")
+    norm = None
+    stats = path.parent / (path.stem.removesuffix("_model") + "_vecnormalize.pkl")
+    for candidate in (stats, path.parent / "vecnormalize.pkl"):
+        if candidate.is_file():
+            import pickle
+
+            with open(candidate, "rb") as handle:
+                norm = pickle.load(handle)
+            break
+    return model, norm
+
+
+class SB3Policy:
+    """A saved stable-baselines3 policy, deterministic, with its VecNormalize observation statistics if any."""
+
+    def __init__(self, path):
+        self.model, self.norm = load_sb3(path)
+        self.name = str(path)
+
+    def step(self, env, obs):
+        x = obs if self.norm is None else self.norm.normalize_obs(obs[None])[0]
+        action, _ = self.model.predict(x, deterministic=True)
+        return env.step(action)
+
+
+def as_policy(spec: str, env):
+    """A policy from a name of :data:`MODEL_POLICIES` or a path to a saved model (.zip)."""
+    if spec in MODEL_POLICIES:
+        return make_policy(spec, env)
+    return SB3Policy(spec)
+
+
+def run_episode(env, policy, *, seed=None, options=None, steps: int | None = None, render_every: int = 0,
+                progress=None):
+    """Run one episode (or ``steps`` control steps) of ``policy`` and return ``(info, frames)``.
+
+    ``info`` is the last step's info (``episode_metrics`` when the episode ended); ``frames`` holds
+    ``env.render()`` every ``render_every`` steps (none when 0). ``progress(n)`` is called after every step.
+    """
+    obs, _ = env.reset(seed=seed, options=options)
+    frames = []
+    if render_every:
+        frames.append(env.render())
+    limit = steps if steps is not None else env.unwrapped.max_episode_steps
+    info = {}
+    for k in range(limit):
+        obs, reward, terminated, truncated, info = policy.step(env, obs)
+        if render_every and (k + 1) % render_every == 0:
+            frames.append(env.render())
+        if progress is not None:
+            progress(1)
+        if terminated or truncated:
+            break
+    if "episode_metrics" not in info:
+        info = dict(info)
+        info["episode_metrics"] = env.unwrapped._end_metrics(False)
+    return info, frames

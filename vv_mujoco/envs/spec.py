@@ -1,0 +1,515 @@
+"""Environment spec files: strict loading and validation of the declarative TOML specs in ``envs/``.
+
+A spec file describes one environment (see ``envs/quarter_car_active.toml`` for a commented example):
+
+.. code-block:: toml
+
+    id = "vv_mujoco/QuarterCarActive-v0"       # namespaced, versioned Gymnasium id
+    description = "..."
+
+    [vehicle]      # preset (a function of vv_mujoco.presets), params overrides, randomize half-ranges
+    [road]         # ISO 8608 classes, speed [m/s] or range, tracks, grid step, band, [[road.events]]
+    [actuator]     # type "active" (force_limit [N], lag [s]) or "semi_active" (c_min, c_max [N s/m])
+    [observation]  # signals, road preview, clip
+    [reward]       # weights of the documented terms, accel weighting
+    [limits]       # bump-stop travel [m], terminate, penalty
+    [timing]       # physics_hz, control_hz, episode_seconds
+
+Every section and key is optional except ``id`` and ``vehicle.preset``; defaults are in :data:`DEFAULTS`. Unknown
+sections or keys, values out of range and inconsistent combinations raise :class:`SpecError` (a
+:class:`~vv_mujoco.ParameterError`) naming the file, the field and the allowed range.
+
+This module imports neither MuJoCo nor Gymnasium.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .._checks import ParameterError
+
+__all__ = ["SpecError", "EnvConfig", "load_spec", "spec_dir", "spec_path", "available_specs", "DEFAULTS",
+           "OBSERVATIONS", "MEASURED_OBSERVATIONS", "EVENT_TYPES", "TRAIN_ROAD_SEEDS"]
+
+TRAIN_ROAD_SEEDS = 1_000_000
+"""Training episodes draw their road seed from ``[0, TRAIN_ROAD_SEEDS)``; seeds from here on are held out for
+evaluation (``road_seeds=`` of the environment)."""
+
+MEASURED_OBSERVATIONS = ("body_accel", "body_vel", "travel", "travel_rate", "wheel_accel", "weighted_accel", "speed",
+                         "action")
+"""Observation signals a car can measure (accelerometers and their integrals, suspension travel and rate, the state
+of an onboard ISO 2631 Wk filter of the body accelerometer, speed, the previous action)."""
+
+OBSERVATIONS = MEASURED_OBSERVATIONS + ("state",)
+"""Every observation signal; ``"state"`` is the full state of the analytic twin plus the road under each wheel."""
+
+EVENT_TYPES = ("CosineBump", "HalfSineBump", "SpeedHump", "Pothole")
+"""Road events a spec may place (classes of :mod:`vv_mujoco.roads`; fields ``height`` or ``depth``, ``length``)."""
+
+_ROAD_CLASSES = tuple("ABCDEFGH")
+_ACTUATORS = ("active", "semi_active")
+_WEIGHTINGS = ("Wk", "none")
+_TRACKS = ("identical", "independent", "coherence")
+_WHEELED_PRESETS = None  # filled lazily: presets returning a car with wheels
+
+DEFAULTS = {
+    "vehicle": {"preset": None, "params": {}, "randomize": {}},
+    "road": {"classes": ["C"], "speed": 20.0, "tracks": "identical", "dx": 0.05, "band": [0.011, 2.83],
+             "events": []},
+    "actuator": {"type": "active", "force_limit": 2000.0, "lag": 0.0, "c_min": None, "c_max": None},
+    "observation": {"signals": ["body_accel", "travel", "travel_rate"], "preview_distance": 0.0,
+                    "preview_points": 0, "clip": 10.0},
+    "reward": {"weighting": "Wk", "body_accel": 1.0, "pitch_accel": 0.0, "roll_accel": 0.0, "travel": 0.0,
+               "travel_soft_limit": 0.0, "tire_load": 0.0, "force": 0.0, "power": 0.0},
+    "limits": {"bump_stop": 0.08, "terminate": True, "penalty": 100.0},
+    "timing": {"physics_hz": 1000, "control_hz": 100, "episode_seconds": 10.0},
+}
+"""Default value of every spec key (``None``: required, or only meaningful for another actuator type)."""
+
+_EVENT_KEYS = {"type", "probability", "height", "depth", "length", "start"}
+_TOP_KEYS = {"id", "description"} | set(DEFAULTS)
+
+
+class SpecError(ParameterError):
+    """An environment spec is malformed: the message names the file, the field and what is allowed."""
+
+
+# --------------------------------------------------------------------------------------------------- the config
+@dataclass(frozen=True)
+class EventConfig:
+    """One random road event: its type, the probability that an episode has it, and ranges of its fields.
+
+    Ranges are ``(low, high)`` [m], drawn uniformly; ``start`` is the distance of its leading edge from the start
+    of the road [m].
+    """
+
+    type: str
+    probability: float
+    amplitude: tuple
+    length: tuple
+    start: tuple
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """A validated environment spec (the sections as plain dicts of validated values, plus derived numbers).
+
+    Attributes
+    ----------
+    id, description, source : str
+        Gymnasium id, one-line description, and the file it came from.
+    vehicle, road, actuator, observation, reward, limits, timing : dict
+        The validated sections (keys as in :data:`DEFAULTS`; ranges as ``(low, high)`` tuples).
+    events : tuple of EventConfig
+        The road events.
+    """
+
+    id: str
+    description: str
+    source: str
+    vehicle: dict
+    road: dict
+    actuator: dict
+    observation: dict
+    reward: dict
+    limits: dict
+    timing: dict
+    events: tuple
+
+    @property
+    def frame_skip(self) -> int:
+        """Physics steps per control step."""
+        return self.timing["physics_hz"] // self.timing["control_hz"]
+
+    @property
+    def max_episode_steps(self) -> int:
+        """Control steps per episode."""
+        return int(round(self.timing["episode_seconds"] * self.timing["control_hz"]))
+
+    @property
+    def physics_dt(self) -> float:
+        """Physics timestep [s]."""
+        return 1.0 / self.timing["physics_hz"]
+
+    @property
+    def control_dt(self) -> float:
+        """Control period [s]."""
+        return 1.0 / self.timing["control_hz"]
+
+    def vehicle_factory(self):
+        """The preset function named by ``vehicle.preset``."""
+        from .. import presets
+
+        return getattr(presets, self.vehicle["preset"])
+
+
+# --------------------------------------------------------------------------------------------------- file lookup
+def _spec_dirs() -> list[Path]:
+    here = Path(__file__).resolve().parent.parent
+    return [here / "_data" / "envs", here.parent / "envs"]
+
+
+def spec_dir() -> Path:
+    """The folder of the shipped spec files: the wheel's ``vv_mujoco/_data/envs`` or a checkout's ``envs/``."""
+    for folder in _spec_dirs():
+        if folder.is_dir() and any(folder.glob("*.toml")):
+            return folder
+    raise FileNotFoundError(f"no environment spec folder found in {[str(d) for d in _spec_dirs()]}")
+
+
+def available_specs() -> list[str]:
+    """Names (file stems) of the shipped spec files."""
+    try:
+        return sorted(p.stem for p in spec_dir().glob("*.toml"))
+    except FileNotFoundError:
+        return []
+
+
+def spec_path(name) -> Path:
+    """Resolve a spec: an explicit path to a TOML file, or the stem of a shipped one (``"quarter_car_active"``).
+
+    Raises
+    ------
+    FileNotFoundError
+        Naming the path tried and listing the shipped specs (with a close match when there is one).
+    """
+    candidate = Path(name)
+    if candidate.is_file():
+        return candidate.resolve()
+    stem = candidate.name.removesuffix(".toml")
+    for folder in _spec_dirs():
+        if (folder / f"{stem}.toml").is_file():
+            return folder / f"{stem}.toml"
+    names = available_specs()
+    guess = difflib.get_close_matches(stem, names, n=1)
+    hint = f" Did you mean {guess[0]!r}?" if guess else ""
+    raise FileNotFoundError(f"environment spec {str(name)!r} is neither a file nor a shipped spec; shipped specs: "
+                            f"{names}.{hint}")
+
+
+# --------------------------------------------------------------------------------------------------- validation
+class _Checker:
+    """Validation helpers that prefix every message with the file and the dotted field name."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, field: str, message: str):
+        raise SpecError(f"{self.source}: {field} {message}")
+
+    def keys(self, field: str, table, allowed) -> None:
+        if not isinstance(table, dict):
+            self.fail(field, f"must be a table, got {table!r}")
+        for key in table:
+            if key not in allowed:
+                guess = difflib.get_close_matches(key, sorted(allowed), n=1)
+                hint = f"; did you mean {guess[0]!r}?" if guess else ""
+                where = f"{field}.{key}" if field else key
+                self.fail(where, f"is not a known key (allowed: {sorted(allowed)}){hint}")
+
+    def number(self, field, value, low=-math.inf, high=math.inf, unit="", *, low_open=False, integer=False):
+        rule = f"in {'(' if low_open else '['}{low:g}, {high:g}]" if math.isfinite(high) else (
+            f"{'>' if low_open else '>='} {low:g}")
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+        if ok and integer:
+            ok = float(value) == int(value)
+        if ok:
+            ok = (value > low if low_open else value >= low) and value <= high
+        if not ok:
+            kind = "an integer" if integer else "a number"
+            self.fail(field, f"must be {kind} {rule} {unit}, got {value!r}".rstrip())
+        return int(value) if integer else float(value)
+
+    def choice(self, field, value, allowed):
+        if value not in allowed:
+            guess = difflib.get_close_matches(str(value), [str(a) for a in allowed], n=1)
+            hint = f"; did you mean {guess[0]!r}?" if guess else ""
+            self.fail(field, f"must be one of {list(allowed)}, got {value!r}{hint}")
+        return value
+
+    def boolean(self, field, value):
+        if not isinstance(value, bool):
+            self.fail(field, f"must be true or false, got {value!r}")
+        return value
+
+    def span(self, field, value, low=-math.inf, high=math.inf, unit="", *, low_open=False):
+        """A value or a ``[low, high]`` range, returned as a ``(low, high)`` tuple."""
+        if isinstance(value, (list, tuple)):
+            if len(value) != 2:
+                self.fail(field, f"must be a number or a [low, high] range {unit}, got {value!r}".rstrip())
+            a = self.number(f"{field}[0]", value[0], low, high, unit, low_open=low_open)
+            b = self.number(f"{field}[1]", value[1], low, high, unit, low_open=low_open)
+            if b < a:
+                self.fail(field, f"must be a [low, high] range with high >= low {unit}, got {value!r}".rstrip())
+            return (a, b)
+        x = self.number(field, value, low, high, unit, low_open=low_open)
+        return (x, x)
+
+
+def _wheeled_presets() -> tuple[str, ...]:
+    global _WHEELED_PRESETS
+    if _WHEELED_PRESETS is None:
+        from .. import presets
+        from ..params import OneEighthCar
+
+        names = []
+        for name in presets.__all__:
+            if not isinstance(getattr(presets, name)(), OneEighthCar):
+                names.append(name)
+        _WHEELED_PRESETS = tuple(names)
+    return _WHEELED_PRESETS
+
+
+def _merge(base: dict, override: dict) -> dict:
+    """Deep merge of two spec tables (override wins; lists are replaced)."""
+    out = copy.deepcopy(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict) and key not in ("params", "randomize"):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _vehicle(chk: _Checker, table: dict) -> dict:
+    chk.keys("vehicle", table, DEFAULTS["vehicle"])
+    if table.get("preset") is None:
+        chk.fail("vehicle.preset", f"is required: one of {list(_wheeled_presets())}")
+    preset = chk.choice("vehicle.preset", table["preset"], _wheeled_presets())
+    from .. import presets
+
+    vehicle = getattr(presets, preset)()
+    scalar = {f.name for f in dataclasses.fields(vehicle) if isinstance(getattr(vehicle, f.name), (int, float))}
+    corner_fields = {"mu", "ks", "cs", "kt", "ct"}
+    nested = any(not isinstance(getattr(vehicle, f.name), (int, float)) for f in dataclasses.fields(vehicle))
+    params = table.get("params", {})
+    chk.keys("vehicle.params", params, scalar)
+    for key, value in params.items():
+        chk.number(f"vehicle.params.{key}", value, 0.0)
+    try:
+        vehicle = dataclasses.replace(vehicle, **{k: float(v) for k, v in params.items()})
+    except ParameterError as error:
+        chk.fail("vehicle.params", f"gives an invalid vehicle: {error}")
+    randomize = table.get("randomize", {})
+    chk.keys("vehicle.randomize", randomize, scalar | (corner_fields if nested else set()))
+    spread = {}
+    for key, value in randomize.items():
+        spread[key] = chk.number(f"vehicle.randomize.{key}", value, 0.0, 0.5,
+                                 "(relative half-range: the value is scaled by a uniform factor in [1 - r, 1 + r])")
+    return {"preset": preset, "params": dict(params), "randomize": spread}
+
+
+def _tracks(chk: _Checker, value):
+    if isinstance(value, str):
+        return chk.choice("road.tracks", value, _TRACKS)
+    return chk.number("road.tracks", value, 0.0, 1.0, "(cross-spectral ratio rho of the right track)")
+
+
+def _road(chk: _Checker, table: dict, episode_seconds: float) -> tuple[dict, tuple]:
+    chk.keys("road", table, DEFAULTS["road"])
+    road = _merge(DEFAULTS["road"], table)
+    classes = road["classes"]
+    if isinstance(classes, str):
+        classes = [classes]
+    if not isinstance(classes, list) or not classes:
+        chk.fail("road.classes", f"must be a non-empty list of ISO 8608 classes {list(_ROAD_CLASSES)}, "
+                                 f"got {classes!r}")
+    classes = tuple(chk.choice(f"road.classes[{i}]", c, _ROAD_CLASSES) for i, c in enumerate(classes))
+    speed = chk.span("road.speed", road["speed"], 0.0, 100.0, "m/s", low_open=True)
+    dx = chk.number("road.dx", road["dx"], 0.001, 1.0, "m")
+    band = chk.span("road.band", road["band"], 0.0, 100.0, "cycle/m", low_open=True)
+    if band[1] <= band[0]:
+        chk.fail("road.band", f"must be a [n_min, n_max] range with n_max > n_min cycle/m, got {list(band)}")
+    if band[1] > 0.5 / dx:
+        chk.fail("road.band", f"upper limit must be <= the grid's Nyquist frequency 1/(2 dx) = {0.5 / dx:g} "
+                              f"cycle/m, got {band[1]:g}")
+    events = road["events"]
+    if not isinstance(events, list):
+        chk.fail("road.events", f"must be an array of tables ([[road.events]]), got {events!r}")
+    parsed = []
+    shortest = speed[0] * episode_seconds
+    for i, event in enumerate(events):
+        field = f"road.events[{i}]"
+        chk.keys(field, event, _EVENT_KEYS)
+        kind = chk.choice(f"{field}.type", event.get("type"), EVENT_TYPES)
+        key = "depth" if kind == "Pothole" else "height"
+        other = "height" if key == "depth" else "depth"
+        if other in event:
+            chk.fail(f"{field}.{other}", f"does not apply to a {kind} (use {key})")
+        if key not in event:
+            chk.fail(f"{field}.{key}", f"is required for a {kind} [m]")
+        prob = chk.number(f"{field}.probability", event.get("probability", 1.0), 0.0, 1.0)
+        amplitude = chk.span(f"{field}.{key}", event[key], 0.0, 1.0, "m", low_open=True)
+        length = chk.span(f"{field}.length", event.get("length", 1.0), 4 * dx, 100.0,
+                          f"m (at least 4 road grid steps of {dx:g} m)")
+        start = chk.span(f"{field}.start", event.get("start", 0.5 * shortest), 0.0, 1e5,
+                         "m (from the start of the road; beyond an episode's road it is not met)")
+        parsed.append(EventConfig(kind, prob, amplitude, length, start))
+    road.update(classes=classes, speed=speed, dx=dx, band=band, tracks=_tracks(chk, road["tracks"]), events=())
+    return road, tuple(parsed)
+
+
+def _actuator(chk: _Checker, table: dict) -> dict:
+    chk.keys("actuator", table, DEFAULTS["actuator"])
+    act = _merge(DEFAULTS["actuator"], table)
+    kind = chk.choice("actuator.type", act["type"], _ACTUATORS)
+    if kind == "active":
+        for key in ("c_min", "c_max"):
+            if act[key] is not None:
+                chk.fail(f"actuator.{key}", "applies to type = 'semi_active' only")
+        act["force_limit"] = chk.number("actuator.force_limit", act["force_limit"], 0.0, 1e6, "N", low_open=True)
+        act["lag"] = chk.number("actuator.lag", act["lag"], 0.0, 1.0, "s (first-order lag time constant, 0: none)")
+    else:
+        if "force_limit" in table or "lag" in table:
+            chk.fail("actuator.force_limit" if "force_limit" in table else "actuator.lag",
+                     "applies to type = 'active' only")
+        for key in ("c_min", "c_max"):
+            if act[key] is None:
+                chk.fail(f"actuator.{key}", "is required for type = 'semi_active' [N s/m]")
+        act["c_min"] = chk.number("actuator.c_min", act["c_min"], 0.0, 1e6, "N s/m")
+        act["c_max"] = chk.number("actuator.c_max", act["c_max"], 0.0, 1e6, "N s/m")
+        if act["c_max"] <= act["c_min"]:
+            chk.fail("actuator.c_max", f"must be > c_min = {act['c_min']:g} N s/m, got {act['c_max']:g}")
+        act["force_limit"] = act["lag"] = None
+    return act
+
+
+def _observation(chk: _Checker, table: dict) -> dict:
+    chk.keys("observation", table, DEFAULTS["observation"])
+    obs = _merge(DEFAULTS["observation"], table)
+    signals = obs["signals"]
+    if not isinstance(signals, list) or not signals:
+        chk.fail("observation.signals", f"must be a non-empty list drawn from {list(OBSERVATIONS)}, got {signals!r}")
+    for i, name in enumerate(signals):
+        chk.choice(f"observation.signals[{i}]", name, OBSERVATIONS)
+    if len(set(signals)) != len(signals):
+        chk.fail("observation.signals", f"must not repeat a signal, got {signals!r}")
+    obs["signals"] = tuple(signals)
+    obs["preview_distance"] = chk.number("observation.preview_distance", obs["preview_distance"], 0.0, 50.0, "m")
+    obs["preview_points"] = chk.number("observation.preview_points", obs["preview_points"], 0, 100, integer=True)
+    if (obs["preview_points"] > 0) != (obs["preview_distance"] > 0):
+        chk.fail("observation.preview_points", "and preview_distance must be both > 0 (a road preview) or both 0, "
+                                               f"got {obs['preview_points']} and {obs['preview_distance']:g} m")
+    obs["clip"] = chk.number("observation.clip", obs["clip"], 1.0, 1e3, "(bound of the scaled observation)")
+    return obs
+
+
+def _reward(chk: _Checker, table: dict, actuator: dict, limits: dict) -> dict:
+    chk.keys("reward", table, DEFAULTS["reward"])
+    rew = _merge(DEFAULTS["reward"], table)
+    rew["weighting"] = chk.choice("reward.weighting", rew["weighting"], _WEIGHTINGS)
+    for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "tire_load", "force", "power"):
+        rew[key] = chk.number(f"reward.{key}", rew[key], 0.0, 1e6, "(weight)")
+    rew["travel_soft_limit"] = chk.number("reward.travel_soft_limit", rew["travel_soft_limit"], 0.0,
+                                          limits["bump_stop"], "m (at most limits.bump_stop)")
+    if actuator["type"] == "semi_active":
+        for key in ("force", "power"):
+            if rew[key] > 0:
+                chk.fail(f"reward.{key}", "applies to type = 'active' actuators only (a semi-active damper only "
+                                          "dissipates)")
+    return rew
+
+
+def _limits(chk: _Checker, table: dict) -> dict:
+    chk.keys("limits", table, DEFAULTS["limits"])
+    lim = _merge(DEFAULTS["limits"], table)
+    lim["bump_stop"] = chk.number("limits.bump_stop", lim["bump_stop"], 0.0, 1.0, "m", low_open=True)
+    lim["terminate"] = chk.boolean("limits.terminate", lim["terminate"])
+    lim["penalty"] = chk.number("limits.penalty", lim["penalty"], 0.0, 1e9)
+    return lim
+
+
+def _timing(chk: _Checker, table: dict) -> dict:
+    chk.keys("timing", table, DEFAULTS["timing"])
+    tim = _merge(DEFAULTS["timing"], table)
+    tim["physics_hz"] = chk.number("timing.physics_hz", tim["physics_hz"], 100, 20000, "Hz", integer=True)
+    tim["control_hz"] = chk.number("timing.control_hz", tim["control_hz"], 1, tim["physics_hz"], "Hz",
+                                   integer=True)
+    if tim["physics_hz"] % tim["control_hz"]:
+        chk.fail("timing.control_hz", f"must divide physics_hz = {tim['physics_hz']} Hz (a whole number of physics "
+                                      f"steps per control step), got {tim['control_hz']}")
+    tim["episode_seconds"] = chk.number("timing.episode_seconds", tim["episode_seconds"], 0.0, 3600.0, "s",
+                                        low_open=True)
+    steps = tim["episode_seconds"] * tim["control_hz"]
+    if abs(steps - round(steps)) > 1e-9 * max(steps, 1.0) or round(steps) < 1:
+        chk.fail("timing.episode_seconds", f"must be a whole number (>= 1) of control periods of "
+                                           f"{1 / tim['control_hz']:g} s, got {tim['episode_seconds']:g}")
+    return tim
+
+
+def validate(raw: dict, source: str = "<spec>") -> EnvConfig:
+    """Validate a parsed spec (a dict as read from TOML) and return its :class:`EnvConfig`."""
+    chk = _Checker(source)
+    chk.keys("", raw, _TOP_KEYS)
+    spec_id = raw.get("id")
+    if not isinstance(spec_id, str) or not spec_id:
+        chk.fail("id", f"is required: a Gymnasium id such as 'vv_mujoco/QuarterCarActive-v0', got {spec_id!r}")
+    try:
+        from gymnasium.envs.registration import parse_env_id
+    except ImportError:  # the id's grammar is checked where Gymnasium is installed
+        parse_env_id = None
+    if parse_env_id is not None:
+        try:
+            parse_env_id(spec_id)
+        except Exception as error:  # gymnasium.error.Error
+            chk.fail("id", f"is not a valid Gymnasium id ([namespace/]name[-vN]): {error}")
+    description = raw.get("description", "")
+    if not isinstance(description, str):
+        chk.fail("description", f"must be a string, got {description!r}")
+    timing = _timing(chk, raw.get("timing", {}))
+    limits = _limits(chk, raw.get("limits", {}))
+    actuator = _actuator(chk, raw.get("actuator", {}))
+    road, events = _road(chk, raw.get("road", {}), timing["episode_seconds"])
+    return EnvConfig(id=spec_id, description=description, source=source, vehicle=_vehicle(chk, raw.get("vehicle", {})),
+                     road=road, actuator=actuator, observation=_observation(chk, raw.get("observation", {})),
+                     reward=_reward(chk, raw.get("reward", {}), actuator, limits), limits=limits, timing=timing,
+                     events=events)
+
+
+def read_spec(spec) -> tuple[dict, str]:
+    """The raw table of a spec (path, shipped name, or dict) and its source name, without validation."""
+    if isinstance(spec, dict):
+        return copy.deepcopy(spec), "<dict spec>"
+    path = spec_path(spec)
+    try:
+        with open(path, "rb") as handle:
+            return tomllib.load(handle), str(path)
+    except tomllib.TOMLDecodeError as error:
+        raise SpecError(f"{path}: not valid TOML: {error}") from None
+
+
+def load_spec(spec, *, overrides: dict | None = None) -> EnvConfig:
+    """Load and validate a spec.
+
+    Parameters
+    ----------
+    spec : str, os.PathLike, dict or EnvConfig
+        A path to a TOML file, the stem of a shipped spec (``"quarter_car_active"``), an already parsed table, or
+        an :class:`EnvConfig` (returned as is when there are no overrides).
+    overrides : dict, optional
+        Tables merged into the spec before validation, e.g. ``{"road": {"classes": ["B"]}}``.
+
+    Raises
+    ------
+    SpecError
+        Naming the file, the field and the allowed range.
+    FileNotFoundError
+        If the spec cannot be found.
+    """
+    if isinstance(spec, EnvConfig):
+        if not overrides:
+            return spec
+        spec = spec.source
+    raw, source = read_spec(spec)
+    if overrides:
+        if not isinstance(overrides, dict):
+            raise SpecError(f"overrides must be a dict of spec tables, got {overrides!r}")
+        raw = _merge(raw, overrides)
+        source = f"{source} (with overrides)"
+    return validate(raw, source)
