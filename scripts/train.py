@@ -25,7 +25,6 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import numpy as np  # noqa: E402
 
 ALGOS = ("sac", "td3", "ppo")
-EVAL_SEED_OFFSET = None  # set from vv_mujoco.envs.TRAIN_ROAD_SEEDS
 
 
 def _algo_settings(algo: str, args) -> dict:

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import vv_mujoco as vv
-from vv_mujoco.control import LQR
 from vv_mujoco.envs import ENTRY_POINT, SpecError, available_specs, load_spec, registered_ids
 from vv_mujoco.envs.policies import ZeroOrderHold, make_policy, run_episode
 from vv_mujoco.envs.suspension import REWARD_TERMS, SuspensionEnv

@@ -101,8 +101,6 @@ def rollout_command(args) -> int:
     import os
 
     os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
-    import gymnasium as gym
-
     import vv_mujoco as vv
     from .envs.policies import as_policy, run_episode
 

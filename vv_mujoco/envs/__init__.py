@@ -93,6 +93,12 @@ def make_env(spec, **kwargs):
 
     if isinstance(spec, str) and spec in gymnasium.registry:
         return gymnasium.make(spec, **kwargs)
+    if isinstance(spec, str) and spec.startswith("vv_mujoco/"):
+        import difflib
+
+        guess = difflib.get_close_matches(spec, registered_ids(), n=1)
+        hint = f" Did you mean {guess[0]!r}?" if guess else ""
+        raise SpecError(f"environment id {spec!r} is not registered; registered ids: {registered_ids()}.{hint}")
     config = load_spec(spec, overrides=kwargs.get("overrides"))
     source = spec if isinstance(spec, dict) else str(spec)
     env_spec = EnvSpec(id=config.id, entry_point=ENTRY_POINT, max_episode_steps=config.max_episode_steps,
