@@ -69,30 +69,26 @@ def demo_command(args) -> int:
     freqs = np.geomspace(0.5, 20, 15)
     frf = check_frf(car, freqs)
     _plot(args.plot, trajectory, frf)
-    print(f"\nplot written to {args.plot}; demo took {time.perf_counter() - start:.1f} s")
+    print(f"demo took {time.perf_counter() - start:.1f} s")
     return 0 if ok else 1
 
 
 def _plot(path, trajectory, frf) -> None:
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
+    def draw():
         import matplotlib.pyplot as plt
-    except ImportError as error:
-        raise ParameterError("the plot needs matplotlib: pip install 'vv_mujoco[plot]'") from error
-    fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 7))
-    window = trajectory.t <= min(10.0, trajectory.t[-1])
-    ax_t.plot(trajectory.t[window], trajectory.body_accel[window], lw=0.8)
-    ax_t.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$]", title="quarter car, ISO 8608 class C road")
-    for name in ("body_accel", "tire_force"):
-        ax_f.loglog(frf["freqs_hz"], np.abs(frf["analytic"][name]), "-", label=f"{name} analytic")
-        ax_f.loglog(frf["freqs_hz"], np.abs(frf["simulated"][name]), "o", ms=4, label=f"{name} MuJoCo sine dwell")
-    ax_f.set(xlabel="frequency [Hz]", ylabel="|response| per m of road", title="frequency response")
-    ax_f.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+
+        fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 7))
+        window = trajectory.t <= min(10.0, trajectory.t[-1])
+        ax_t.plot(trajectory.t[window], trajectory.body_accel[window], lw=0.8)
+        ax_t.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$]", title="quarter car, ISO 8608 class C road")
+        for name in ("body_accel", "tire_force"):
+            ax_f.loglog(frf["freqs_hz"], np.abs(frf["analytic"][name]), "-", label=f"{name} analytic")
+            ax_f.loglog(frf["freqs_hz"], np.abs(frf["simulated"][name]), "o", ms=4, label=f"{name} MuJoCo sine dwell")
+        ax_f.set(xlabel="frequency [Hz]", ylabel="|response| per m of road", title="frequency response")
+        ax_f.legend(fontsize=8)
+        return ax_f
+
+    _save(path, draw)
 
 
 def rollout_command(args) -> int:

@@ -33,7 +33,7 @@ import scipy.integrate
 import scipy.linalg
 
 from ._checks import ParameterError, in_range, nonnegative, one_of, positive
-from .linear import LinearModel
+from .linear import LinearModel, _rho
 
 __all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "Groundhook", "Hybrid", "Passive", "Skyhook"]
 
@@ -334,18 +334,6 @@ def _corner_suffix(name: str, corners) -> tuple[str, str]:
         if c and name.endswith("_" + c):
             return name[: -len(c) - 1], c
     return name, ""
-
-
-def _rho(tracks, n) -> np.ndarray:
-    """Cross-track spectral ratio ``S_LR / S`` in [0, 1] at spatial frequencies ``n`` (as in LinearModel.rms)."""
-    n = np.asarray(n, dtype=float)
-    if isinstance(tracks, str):
-        return np.full_like(n, {"identical": 1.0, "independent": 0.0}[
-            one_of("tracks", tracks, {"identical", "independent"})])
-    rho = np.asarray(tracks(n) if callable(tracks) else tracks, dtype=float) * np.ones_like(n)
-    if not np.all((rho >= 0) & (rho <= 1)):
-        raise ParameterError(f"tracks (cross-track ratio rho) must lie in [0, 1], got {tracks!r}")
-    return rho
 
 
 class LQR:
