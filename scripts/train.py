@@ -29,15 +29,33 @@ ALGOS = ("sac", "td3", "ppo")
 
 def _algo_settings(algo: str, args) -> dict:
     """Hyperparameters per algorithm: small networks and infrequent updates, fast on 2 CPU cores."""
-    net = dict(net_arch=[64, 64])
+    critic = [64, 64]
     if algo == "sac":
-        return dict(policy_kwargs=net, batch_size=128, train_freq=4, gradient_steps=2, learning_starts=2000,
-                    buffer_size=min(args.steps, 300_000), learning_rate=3e-4, gamma=0.98, tau=0.005)
+        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, qf=critic)), batch_size=128, train_freq=4,
+                    gradient_steps=2, learning_starts=2000, buffer_size=min(args.steps, 300_000),
+                    learning_rate=3e-4, gamma=args.gamma, tau=0.005, use_sde=args.sde)
     if algo == "td3":
-        return dict(policy_kwargs=net, batch_size=128, train_freq=4, gradient_steps=2, learning_starts=2000,
-                    buffer_size=min(args.steps, 300_000), learning_rate=1e-3, gamma=0.98)
-    return dict(policy_kwargs=dict(net_arch=dict(pi=[64, 64], vf=[64, 64])), n_steps=1024, batch_size=256,
-                n_epochs=5, learning_rate=3e-4, gamma=0.99, gae_lambda=0.95, ent_coef=0.0)
+        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, qf=critic)), batch_size=128, train_freq=4,
+                    gradient_steps=2, learning_starts=2000, buffer_size=min(args.steps, 300_000),
+                    learning_rate=1e-3, gamma=args.gamma)
+    return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, vf=critic)), n_steps=1024, batch_size=256,
+                n_epochs=5, learning_rate=3e-4, gamma=args.gamma, gae_lambda=0.95, ent_coef=0.0, use_sde=args.sde)
+
+
+def parse_overrides(items) -> dict:
+    """``["reward.tire_load=40", "road.classes=[\"C\"]"]`` -> nested spec overrides (values parsed as JSON)."""
+    out: dict = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or "." not in key:
+            raise SystemExit(f"train.py: error: --override needs TABLE.KEY=VALUE, got {item!r}")
+        try:
+            parsed = json.loads(value)
+        except json.JSONDecodeError:
+            parsed = value
+        table, _, name = key.partition(".")
+        out.setdefault(table, {})[name] = parsed
+    return out
 
 
 def held_out_seeds(count: int) -> list[int]:
@@ -95,6 +113,12 @@ def main(argv=None) -> int:
     parser.add_argument("--compare", type=int, default=10, help="held-out roads for the final passive comparison")
     parser.add_argument("--threads", type=int, default=1, help="torch threads")
     parser.add_argument("--noise", type=float, default=0.05, help="TD3 Gaussian action noise (std, action units)")
+    parser.add_argument("--gamma", type=float, default=0.99, help="discount factor")
+    parser.add_argument("--net", type=int, nargs="*", default=[64, 64],
+                        help="hidden layers of the policy (none: a linear policy); critics are 64x64")
+    parser.add_argument("--sde", action="store_true", help="state-dependent exploration (gSDE; SAC and PPO)")
+    parser.add_argument("--override", action="append", default=[], metavar="TABLE.KEY=VALUE",
+                        help="override a spec entry (JSON value), e.g. reward.tire_load=40; repeatable")
     parser.add_argument("--tensorboard", default=None, help="TensorBoard log folder (off by default)")
     parser.add_argument("--progress", action="store_true", help="show a progress bar (tqdm + rich)")
     parser.add_argument("--verbose", type=int, default=0)
@@ -121,11 +145,12 @@ def main(argv=None) -> int:
     n_envs = args.n_envs or (4 if algo == "ppo" else 1)
     normalize = algo == "ppo"
 
-    env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed)
+    overrides = parse_overrides(args.override)
+    env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs={"overrides": overrides})
     eval_env = make_vec_env(args.env_id, n_envs=1, seed=args.seed + 1,
-                            env_kwargs={"road_seeds": held_out_seeds(args.eval_episodes)})
+                            env_kwargs={"road_seeds": held_out_seeds(args.eval_episodes), "overrides": overrides})
     if normalize:
-        env = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=0.99)
+        env = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=args.gamma)
         eval_env = VecNormalize(eval_env, norm_obs=True, norm_reward=False, training=False)
     settings = _algo_settings(algo, args)
     cls = {"sac": SAC, "td3": TD3, "ppo": PPO}[algo]
@@ -151,13 +176,13 @@ def main(argv=None) -> int:
     if normalize:
         env.save(str(out / "vecnormalize.pkl"))
         norm = env
-    record = {"env_id": args.env_id, "algo": algo, "steps": args.steps, "seed": args.seed, "n_envs": n_envs,
+    record = {"env_id": args.env_id, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed, "n_envs": n_envs,
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}
     if args.compare > 0:
         seeds = held_out_seeds(args.eval_episodes + args.compare)[args.eval_episodes:]
-        record["comparison"] = compare_with_passive(args.env_id, model, norm, seeds)
+        record["comparison"] = compare_with_passive(args.env_id, model, norm, seeds, {"overrides": overrides})
     (out / "train.json").write_text(json.dumps(record, indent=2, default=str))
     print(f"trained {algo} on {args.env_id} for {args.steps} steps in {wall:.0f} s "
           f"({args.steps / wall:.0f} steps/s) -> {out / 'model.zip'}")

@@ -6,7 +6,7 @@ import pytest
 
 import vv_mujoco as vv
 from vv_mujoco import validate
-from vv_mujoco.elements import BumpStops, Damper, SemiActiveDamper
+from vv_mujoco.elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 
 BASE = dict(ms=375.0, mu=45.0, ks=20e3, cs=1.5e3, kt=200e3)
 ELEMENTS = {
@@ -17,13 +17,25 @@ ELEMENTS = {
     "digressive_damper": dict(damper=Damper(rebound_share=0.7, knee=0.15, knee_ratio=0.35)),
     "quadratic_damper": dict(cs=800.0, damper=Damper(quadratic=2500.0)),
     "eh_semi_active": dict(cs=600.0, semi_active=SemiActiveDamper(gamma=1500.0, i_max=2.0)),
+    "friction_damper": dict(damper=Damper(friction=150.0)),
+    "eh_with_friction": dict(cs=600.0, damper=Damper(friction=100.0), semi_active=SemiActiveDamper(1500.0, 2.0)),
+    "mr_semi_active": dict(cs=600.0, semi_active=MRDamper(alpha=400.0, i_max=2.0, yield_off=50.0)),
+    "mr_fixed_current": dict(cs=600.0, semi_active=MRDamper(alpha=400.0, i_max=2.0, yield_off=300.0)),
     "everything": dict(ks3=1e6, stops=BumpStops(compression=0.04, rebound=0.04, k=200e3, k3=1e7),
                        damper=Damper(rebound_share=0.7, knee=0.3, knee_ratio=0.4, quadratic=100.0)),
 }
 
 
+COMMANDED = ("eh_semi_active", "eh_with_friction", "mr_semi_active")
+"""Elements driven by :func:`_current`; ``mr_fixed_current`` runs at zero current, natively in ``mujoco.rollout``."""
+
+STICK_SLIP_TIMESTEP = 1e-4
+"""[s] Timestep of the MR cases: a stick-slip law's error is first order in dt (about 4.6 % per ms on the bump, plus
+:data:`vv_mujoco.elements.STIFF_SLOPE`'s pre-yield term), 1.5 % at the default 0.25 ms (see the README)."""
+
+
 def _current(t):
-    """An open-loop EH command [A] sweeping the full range at 3 Hz."""
+    """An open-loop semi-active command [A] sweeping the full range at 3 Hz."""
     return 1.0 + np.sin(2 * np.pi * 3.0 * t)
 
 
@@ -44,8 +56,9 @@ INPUTS = {
     "harmonic_sweep": (vv.roads.SweptSine(0.02, 0.05, 1.0, 80.0), 16.0, 2.5),
 }
 CASES = [(element, "bump_into_stops") for element in ELEMENTS] + [
-    (element, road) for element in ("linear_stops", "digressive_damper", "eh_semi_active", "everything")
-    for road in ("class_D_road", "harmonic_sweep")]
+    (element, road) for element in ("linear_stops", "digressive_damper", "eh_semi_active", "everything",
+                                    "friction_damper", "mr_semi_active")
+    for road in ("class_D_road", "harmonic_sweep")] + [("eh_with_friction", "harmonic_sweep")]
 
 
 def _car(name):
@@ -57,10 +70,12 @@ def _car(name):
 def test_element_matches_the_independent_reference(element, road):
     """Asserts body acceleration, suspension travel and tire force within 1 % RMS error and 2 % peak error of
     solve_ivp: every element on a bump that reaches the stops, and the stops, the digressive damper, the commanded
-    EH damper and all elements together on a class D road and on a harmonic sweep."""
+    EH damper, friction, the commanded MR damper and all elements together on a class D road and on a harmonic
+    sweep, and the EH damper with friction on the sweep."""
     profile, speed, duration = INPUTS[road]
-    command = _current if element == "eh_semi_active" else None
-    result = validate.check_nonlinear(_car(element), profile, speed, duration, command=command)
+    command = _current if element in COMMANDED else None
+    timestep = STICK_SLIP_TIMESTEP if element.startswith("mr_") else vv.mjcf.DEFAULT_TIMESTEP
+    result = validate.check_nonlinear(_car(element), profile, speed, duration, command=command, timestep=timestep)
     for output, error in result["errors"].items():
         assert error["rms_error"] < 1e-2, (output, error)
         assert abs(error["peak_error"]) < 2e-2, (output, error)
@@ -89,6 +104,62 @@ def test_damper_law_is_the_documented_piecewise_law():
         data.qvel[:] = [v, 0.0]
         mujoco.mj_forward(model, data)
         assert sum(data.actuator_force[model.actuator(n).id] for n in names) == pytest.approx(force, rel=1e-12)
+
+
+def test_friction_and_mr_forces_are_the_documented_bi_viscous_law():
+    """Asserts MuJoCo's friction and MR actuators give -clip(c_pre v, -F, F) at speeds below and above the yield
+    speed, the MR yield force set by the command current through the force range, and restored after a run."""
+    import mujoco
+    car = vv.QuarterCar(**{**BASE, "damper": Damper(friction=150.0, friction_speed=0.02),
+                           "semi_active": MRDamper(alpha=400.0, i_max=2.0, yield_off=50.0, preyield=1e4)})
+    sim = vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0)
+    plant, model = sim.plant, sim.plant.model
+    data = mujoco.MjData(model)
+    friction, mr = model.actuator("damper_friction").id, model.actuator("damper_mr").id
+    for current, yield_mr in ((0.0, 50.0), (1.0, 450.0), (5.0, 850.0)):  # 5 A is clipped to i_max = 2 A
+        plant.apply_command(data, [current])
+        for v in (-0.5, -0.01, 0.004, 0.3):
+            data.qvel[:] = [v, 0.0]  # travel rate = body velocity with the wheel at rest
+            mujoco.mj_forward(model, data)
+            assert data.actuator_force[friction] == pytest.approx(-np.clip(7500.0 * v, -150.0, 150.0), rel=1e-12)
+            assert data.actuator_force[mr] == pytest.approx(-np.clip(1e4 * v, -yield_mr, yield_mr), rel=1e-12)
+    sim.run(0.01, command=lambda t, state: [2.0])
+    assert tuple(model.actuator_forcerange[mr]) == (-50.0, 50.0)
+
+
+def test_friction_loop_dissipates_four_f0_a():
+    """Asserts a Coulomb damper's loop dissipates 4 F0 A per cycle (the rectangle's area) as the pre-yield speed goes
+    to zero: within 0.1 % at v_f = 1e-4 A omega."""
+    amplitude, frequency = 0.02, 1.5
+    corner = vv.Corner(mu=45.0, ks=20e3, cs=0.0, kt=200e3,
+                       damper=Damper(friction=200.0, friction_speed=1e-4 * amplitude * 2 * np.pi * frequency))
+    x, force = vv.elements.hysteresis_loop(corner, amplitude, frequency, points=200001)
+    assert vv.elements.loop_energy(x, force) == pytest.approx(4 * 200.0 * amplitude, rel=1e-3)
+
+
+def test_stiff_preyield_slope_warns_with_the_timestep_to_use():
+    """Asserts a pre-yield slope too stiff for the timestep warns, naming the field and a timestep that fits."""
+    car = vv.QuarterCar(**{**BASE, "semi_active": MRDamper(alpha=400.0, i_max=2.0, preyield=5e4)})
+    with pytest.warns(RuntimeWarning, match=r"MRDamper.preyield x timestep / mu = 0.278 > 0.1.*timestep <= 9e-05"):
+        vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(friction=-1.0), "friction must be"), (dict(friction=10.0, friction_speed=0.0), "friction_speed must be"),
+])
+def test_bad_friction_raises(kwargs, match):
+    with pytest.raises(vv.ParameterError, match=match):
+        Damper(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(alpha=0.0, i_max=2.0), "alpha must be"), (dict(alpha=400.0, i_max=-1.0), "i_max must be"),
+    (dict(alpha=400.0, i_max=2.0, yield_off=float("nan")), "yield_off"),
+    (dict(alpha=400.0, i_max=2.0, preyield=0.0), "preyield must be"),
+])
+def test_bad_mr_dampers_raise(kwargs, match):
+    with pytest.raises(vv.ParameterError, match=match):
+        MRDamper(**kwargs)
 
 
 @pytest.mark.parametrize("field, value, match", [

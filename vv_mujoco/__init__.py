@@ -8,7 +8,7 @@ Use it as ``import vv_mujoco as vv``:
 * the analytic twin :class:`LinearModel` (M, C, K, state space, modes, FRFs, RMS responses to ISO 8608 roads) and the
   one-DOF closed forms in :mod:`vv_mujoco.sdof` (:func:`step_metrics`, :func:`free_response`, ...);
 * nonlinear suspension elements in :mod:`vv_mujoco.elements` (:class:`BumpStops`, :class:`Damper`,
-  :class:`SemiActiveDamper`);
+  :class:`SemiActiveDamper`, :class:`MRDamper`);
 * roads in :mod:`vv_mujoco.roads` (:class:`RoadPSD`, :class:`Profile`, events);
 * ride metrics (ISO 2631-1 weightings, a_w, VDV, ...) in :mod:`vv_mujoco.metrics` and controllers (passive,
   skyhook, groundhook, hybrid, LQR) in :mod:`vv_mujoco.control`;
@@ -22,7 +22,7 @@ on first use of :func:`build_model` or :class:`Simulator`. Units are SI; the sig
 
 from . import control, elements, metrics, presets, roads, sdof
 from ._checks import ParameterError
-from .elements import BumpStops, Damper, SemiActiveDamper
+from .elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 from .linear import LinearModel, Mode, StateSpace
 from .params import BicycleCar, Corner, FullCar, HalfCar, OneEighthCar, QuarterCar
 from .roads import Profile, RoadPSD
@@ -36,7 +36,7 @@ _LAZY = {"build_model": "mjcf", "Simulator": "sim", "Trajectory": "sim", "Simula
 __all__ = ["OneEighthCar", "QuarterCar", "Corner", "BicycleCar", "HalfCar", "FullCar", "LinearModel", "Mode",
            "StateSpace", "RoadPSD", "Profile", "ParameterError", "free_response", "step_metrics", "step_response",
            "transmissibility", "presets", "roads", "sdof", "control", "elements", "metrics", "BumpStops", "Damper",
-           "SemiActiveDamper", *_LAZY]
+           "SemiActiveDamper", "MRDamper", *_LAZY]
 
 
 def __getattr__(name):

@@ -174,16 +174,18 @@ def hysteresis_command(args) -> int:
     import vv_mujoco as vv
     from .elements import hysteresis_loop, loop_energy, plot_hysteresis
 
-    corner = vv.Corner(mu=45.0, ks=20e3, cs=args.cs, kt=200e3,
+    mr = None if args.mr_alpha <= 0 else vv.MRDamper(args.mr_alpha, args.mr_i_max)
+    corner = vv.Corner(mu=45.0, ks=20e3, cs=args.cs, kt=200e3, semi_active=mr,
                        damper=vv.Damper(rebound_share=args.rebound_share, knee=args.knee,
-                                        knee_ratio=args.knee_ratio, quadratic=args.quadratic))
+                                        knee_ratio=args.knee_ratio, quadratic=args.quadratic, friction=args.friction))
     print(f"damper: cs {args.cs:g} N s/m, rebound share {args.rebound_share:g}, knee {args.knee:g} m/s, "
-          f"knee ratio {args.knee_ratio:g}, quadratic {args.quadratic:g} N s^2/m^2; amplitude {args.amplitude:g} m")
+          f"knee ratio {args.knee_ratio:g}, quadratic {args.quadratic:g} N s^2/m^2, friction {args.friction:g} N"
+          + (f", MR {args.mr_alpha:g} N/A at {args.current:g} A" if mr else "") + f"; amplitude {args.amplitude:g} m")
     for f in args.freqs:
-        x, force = hysteresis_loop(corner, args.amplitude, f, points=4001)
+        x, force = hysteresis_loop(corner, args.amplitude, f, current=args.current, points=4001)
         linear = np.pi * args.cs * 2 * np.pi * f * args.amplitude**2
         print(f"  {f:6.3g} Hz: {loop_energy(x, force):10.4g} J/cycle (linear cs: {linear:.4g} J)")
-    _save(args.plot, lambda: plot_hysteresis(corner, args.amplitude, args.freqs))
+    _save(args.plot, lambda: plot_hysteresis(corner, args.amplitude, args.freqs, current=args.current))
     return 0
 
 
@@ -245,6 +247,10 @@ def main(argv=None) -> int:
     hys.add_argument("--knee", type=float, default=float("inf"), help="knee speed [m/s]")
     hys.add_argument("--knee-ratio", type=float, default=1.0, help="slope beyond the knee / slope below it")
     hys.add_argument("--quadratic", type=float, default=0.0, help="quadratic coefficient [N s^2/m^2]")
+    hys.add_argument("--friction", type=float, default=0.0, help="Coulomb friction force [N]")
+    hys.add_argument("--mr-alpha", type=float, default=0.0, help="MR damper: yield force per ampere [N/A] (0: none)")
+    hys.add_argument("--mr-i-max", type=float, default=2.0, help="MR damper: largest current [A]")
+    hys.add_argument("--current", type=float, default=0.0, help="command current of an MR damper [A]")
     hys.add_argument("--amplitude", type=float, default=0.03, help="travel amplitude [m]")
     hys.add_argument("--freqs", type=float, nargs="+", default=[0.5, 1.0, 2.0, 4.0], help="frequencies [Hz]")
     hys.add_argument("--plot", default="vv_hysteresis.png", help="output image path")

@@ -1,4 +1,5 @@
-"""Nonlinear suspension elements: bump stops, a nonlinear damper law and a semi-active (EH) damper.
+"""Nonlinear suspension elements: bump stops, a nonlinear damper law with friction, and semi-active (EH, MR)
+dampers.
 
 Each element is a frozen dataclass attached to a :class:`~vv_mujoco.params.Corner` (or a
 :class:`~vv_mujoco.params.QuarterCar`); the defaults (None) keep the linear model. The analytic twin
@@ -8,10 +9,23 @@ unchanged: stops are off at rest, and the damper law's mean low-speed coefficien
 Travel ``x`` is the suspension travel from static equilibrium, positive in extension (rebound); the element forces
 below act along the suspension, positive when they push the body up and the wheel down.
 
+Friction and the MR damper's yield force are Coulomb forces regularized as a *bi-viscous* law (the idealized ER/MR
+damper model of Wereley, Pang & Kamath 1998): the force grows with slope ``c_pre`` (the pre-yield damping) up to the yield force and stays there,
+
+.. math::  F_y(v) = -\\mathrm{clip}(c_{pre} v,\\; -F_0,\\; F_0),
+
+so it is continuous and an ODE solver and MuJoCo integrate the same law. As ``c_pre -> inf`` it becomes
+``-F_0 sign(v)``; the friction and yield forces are not part of the linear twin (their linearization would be the
+artificial slope ``c_pre``).
+
 Which laws run natively in MuJoCo (so batched ``mujoco.rollout`` runs keep them), see :mod:`vv_mujoco.mjcf`:
-stops are dead-band tendon springs with polynomial stiffness, the damper law is a set of force-clamped affine
+stops are dead-band tendon springs with polynomial stiffness, the damper law and friction are force-clamped affine
 actuators, the quadratic term is tendon polynomial damping, and the EH damper's command drives an actuator whose
-gain is proportional to the travel rate. All of them are native.
+gain is proportional to the travel rate. The MR damper's yield force is a force-clamped actuator too, native at a
+fixed current (the open-loop and batched runs, at ``I = 0``); a commanded current changes its force range, a model
+parameter, which :meth:`vv_mujoco.Simulator.run` sets at every step of its Python loop (``mujoco.rollout`` has no
+per-step model parameters). The power law ``c |v|^s sgn(v)`` is native for s = 0 (friction), 1 (linear) and 2
+(quadratic), and not for other exponents.
 """
 
 from __future__ import annotations
@@ -23,8 +37,8 @@ import numpy as np
 
 from ._checks import ParameterError, in_range, nonnegative, positive
 
-__all__ = ["BumpStops", "Damper", "SemiActiveDamper", "damper_force", "hysteresis_loop", "loop_energy",
-           "plot_hysteresis"]
+__all__ = ["BumpStops", "Damper", "SemiActiveDamper", "MRDamper", "STIFF_SLOPE", "damper_force", "stiff_laws",
+           "yield_force", "hysteresis_loop", "loop_energy", "plot_hysteresis"]
 
 
 @dataclass(frozen=True)
@@ -96,9 +110,11 @@ class Damper:
     With ``v`` the travel rate [m/s] (+ extension, rebound), ``c = 2 r cs`` in rebound and ``2 (1 - r) cs`` in bound
     (compression), ``r`` = ``rebound_share``. Below the knee speed ``vk`` the force is ``-c v``; beyond it the slope is
     ``knee_ratio`` times smaller or larger (digressive below 1, progressive above 1). A quadratic term adds
-    ``-b v |v|`` (power law with s = 2):
+    ``-b v |v|`` (power law with s = 2), and friction ``F_0`` a bi-viscous Coulomb force (power law with s = 0, see
+    the module docstring) of pre-yield slope ``F_0 / v_f``:
 
     .. math::  F_d(v) = -c\\,[\\rho v + (1 - \\rho)\\,\\mathrm{sat}(v, v_k)] - b v |v|
+               - \\mathrm{clip}(F_0 v / v_f,\\; -F_0,\\; F_0)
 
     Parameters
     ----------
@@ -111,12 +127,19 @@ class Damper:
         Slope beyond the knee over the slope below it, ``rho`` >= 0 (default 1).
     quadratic : float
         Quadratic coefficient ``b`` [N s^2/m^2], >= 0 (default 0).
+    friction : float
+        Coulomb friction force ``F_0`` [N], >= 0 (default 0; the book's ``F0 sign(v)`` of eq. 2.38, also for an EH
+        damper).
+    friction_speed : float
+        Speed ``v_f`` [m/s], > 0, at which friction reaches ``F_0`` (default 0.02 m/s; see :data:`STIFF_SLOPE`).
     """
 
     rebound_share: float = 0.5
     knee: float = math.inf
     knee_ratio: float = 1.0
     quadratic: float = 0.0
+    friction: float = 0.0
+    friction_speed: float = 0.02
 
     def __post_init__(self):
         object.__setattr__(self, "rebound_share", in_range("rebound_share", self.rebound_share, 0.0, 1.0,
@@ -126,14 +149,23 @@ class Damper:
         object.__setattr__(self, "knee", float(self.knee))
         object.__setattr__(self, "knee_ratio", nonnegative("knee_ratio", self.knee_ratio))
         object.__setattr__(self, "quadratic", nonnegative("quadratic", self.quadratic, "N s^2/m^2"))
+        object.__setattr__(self, "friction", nonnegative("friction", self.friction, "N"))
+        object.__setattr__(self, "friction_speed", positive("friction_speed", self.friction_speed, "m/s"))
+
+    @property
+    def friction_slope(self) -> float:
+        """Pre-yield slope of the friction force, ``F_0 / v_f`` [N s/m]."""
+        return self.friction / self.friction_speed
 
     def coefficients(self, cs: float) -> tuple[float, float]:
         """Low-speed (bound, rebound) coefficients [N s/m] for the mean coefficient ``cs``."""
         return 2.0 * (1.0 - self.rebound_share) * cs, 2.0 * self.rebound_share * cs
 
     def scaled(self, factor: float) -> "Damper":
-        """This law with its quadratic coefficient multiplied by ``factor`` (``cs`` scales with the corner)."""
-        return Damper(self.rebound_share, self.knee, self.knee_ratio, self.quadratic * factor)
+        """This law with its quadratic coefficient and friction multiplied by ``factor`` (``cs`` scales with the
+        corner)."""
+        return Damper(self.rebound_share, self.knee, self.knee_ratio, self.quadratic * factor, self.friction * factor,
+                      self.friction_speed)
 
     def force(self, v, cs: float):
         """Damper force [N] at travel rate ``v`` [m/s] for the mean coefficient ``cs`` [N s/m]."""
@@ -141,7 +173,8 @@ class Damper:
         bound, rebound = self.coefficients(cs)
         c = np.where(v > 0.0, rebound, bound)
         low = np.clip(v, -self.knee, self.knee)
-        return -c * (self.knee_ratio * v + (1.0 - self.knee_ratio) * low) - self.quadratic * v * np.abs(v)
+        return (-c * (self.knee_ratio * v + (1.0 - self.knee_ratio) * low) - self.quadratic * v * np.abs(v)
+                + yield_force(v, self.friction_slope, self.friction))
 
 
 @dataclass(frozen=True)
@@ -174,13 +207,92 @@ class SemiActiveDamper:
         return self.gamma * np.clip(current, 0.0, self.i_max)
 
 
+@dataclass(frozen=True)
+class MRDamper:
+    """A magnetorheological (MR) semi-active damper (Jazar & Marzbani 2024, eq. 2.41), Bingham-type.
+
+    The corner's passive damper plays the post-yield viscosity ``c0``; the MR fluid adds a yield force set by the
+    command current ``I`` [A] in ``[0, i_max]``, in the bi-viscous form of the module docstring:
+
+    .. math::  F_{MR}(v, I) = -\\mathrm{clip}(c_{pre} v,\\; -F_y(I),\\; F_y(I)), \\qquad F_y(I) = F_{y0} + \\alpha I.
+
+    Parameters
+    ----------
+    alpha : float
+        Yield force per unit current [N/A], > 0.
+    i_max : float
+        Largest command current [A], > 0.
+    yield_off : float
+        Yield force at zero current ``F_y0`` [N], >= 0 (default 0; the remanent field).
+    preyield : float
+        Pre-yield damping ``c_pre`` [N s/m], > 0 (default 10 kN s/m, the yield force is reached at ``F_y / c_pre``:
+        0.1 m/s for 1 kN; see :data:`STIFF_SLOPE`).
+    """
+
+    alpha: float
+    i_max: float
+    yield_off: float = 0.0
+    preyield: float = 1e4
+
+    def __post_init__(self):
+        object.__setattr__(self, "alpha", positive("alpha", self.alpha, "N/A"))
+        object.__setattr__(self, "i_max", positive("i_max", self.i_max, "A"))
+        object.__setattr__(self, "yield_off", nonnegative("yield_off", self.yield_off, "N"))
+        object.__setattr__(self, "preyield", positive("preyield", self.preyield, "N s/m"))
+
+    def scaled(self, factor: float) -> "MRDamper":
+        return MRDamper(self.alpha * factor, self.i_max, self.yield_off * factor, self.preyield * factor)
+
+    def yield_force(self, current):
+        """Yield force ``F_y(I)`` [N] for a command current [A], clipped to ``[0, i_max]``."""
+        return self.yield_off + self.alpha * np.clip(current, 0.0, self.i_max)
+
+    def force(self, v, current=0.0):
+        """MR force [N] at travel rate ``v`` [m/s] and command ``current`` [A] (without ``c0 v``)."""
+        return yield_force(v, self.preyield, self.yield_force(current))
+
+
+STIFF_SLOPE = 0.1
+"""Largest pre-yield slope times timestep per unsprung mass, ``c_pre dt / m_u``, without a warning.
+
+MuJoCo integrates a force-clamped actuator's slope to first order in dt, and its implicit integrators keep only the
+diagonal of a suspension actuator's derivative (the body and the wheel are separate kinematic trees), so the stick
+phases of a stiff bi-viscous law carry an error that grows with ``c_pre dt / m_u``. Measured on the quarter car
+with a commanded MR damper over the bump of ``tests/test_nonlinear.py`` (body acceleration RMS error against
+solve_ivp): about 6.5 % per unit of this ratio, on top of a stick-slip error first order in dt (about 4.6 % per ms);
+1.5 % at the defaults (10 kN s/m, 0.25 ms), 0.62 % at 0.1 ms, 2.9 % at 50 kN s/m and 0.25 ms.
+:class:`vv_mujoco.Simulator` warns above this ratio (about 0.65 % more error)."""
+
+
+def stiff_laws(corner, timestep: float) -> list:
+    """``(field, c_pre dt / m_u)`` of a corner's bi-viscous laws whose ratio exceeds :data:`STIFF_SLOPE`, for a
+    physics ``timestep`` [s]."""
+    slopes = []
+    if corner.damper is not None and corner.damper.friction > 0:
+        slopes.append(("Damper.friction / friction_speed", corner.damper.friction_slope))
+    if isinstance(corner.semi_active, MRDamper):
+        slopes.append(("MRDamper.preyield", corner.semi_active.preyield))
+    return [(name, slope * timestep / corner.mu) for name, slope in slopes if slope * timestep / corner.mu > STIFF_SLOPE]
+
+
+def yield_force(v, slope: float, limit):
+    """Bi-viscous Coulomb force ``-clip(slope v, -limit, limit)`` [N] at speed ``v`` [m/s] (slope [N s/m],
+    limit [N])."""
+    limit = np.asarray(limit, dtype=float)
+    return -np.clip(slope * np.asarray(v, dtype=float), -limit, limit)
+
+
 def damper_force(corner, v, current=0.0):
     """Total damper force [N] of a corner (:class:`~vv_mujoco.params.Corner` or ``QuarterCar``) at travel rate ``v``
-    [m/s]: its damper law (or ``-cs v``) plus an EH damper's ``-gamma I v`` at command ``current`` [A]."""
+    [m/s]: its damper law (or ``-cs v``) plus a semi-active damper at command ``current`` [A] (EH: ``-gamma I v``;
+    MR: the yield force of :class:`MRDamper`)."""
     v = np.asarray(v, dtype=float)
     force = corner.damper.force(v, corner.cs) if corner.damper is not None else -corner.cs * v
-    if corner.semi_active is not None:
-        force = force - corner.semi_active.damping(current) * v
+    semi = corner.semi_active
+    if isinstance(semi, MRDamper):
+        force = force + semi.force(v, current)
+    elif semi is not None:
+        force = force - semi.damping(current) * v
     return force
 
 

@@ -19,7 +19,9 @@ The XML files under ``assets/mjcf/`` hold topology only (bodies, joints, sites, 
   polynomial stiffness ``[k - ks, 0, k3]``; the progressive spring a zero-width dead band at the equilibrium length
   with stiffness ``[0, 0, ks3]``; a damper law sets the suspension tendon's damping to ``[0, b, 0]`` (the quadratic
   term) and adds force-clamped affine actuators (``-c v`` clamped to one sign per side, and to ``c (1 - rho) vk`` for
-  the part below the knee), whose sum is the piecewise-linear law.
+  the part below the knee), whose sum is the piecewise-linear law; friction is one more such actuator, ``-(F0/vf) v``
+  clamped to ``+-F0``, and an MR damper's yield force too, ``-c_pre v`` clamped to ``+-F_y(0)`` (the simulator
+  changes that range at every step when the current is commanded).
 
 For the 1/8 car the spring-damper joins the body to the road, so it is the road element itself.
 
@@ -53,6 +55,7 @@ import numpy as np
 
 from ._checks import ParameterError, one_of, positive
 from .linear import LinearModel
+from .elements import MRDamper
 from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar
 
 __all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "DEFAULT_TIMESTEP", "MODEL_FILES",
@@ -289,12 +292,16 @@ def _write_corner(spec: mujoco.MjSpec, layout: Layout, c) -> None:
 
 
 _BIG_FORCE = 1e12  # [N] "unbounded" side of a clamped damper actuator
+MIN_FORCE_RANGE = 1e-9
+"""Smallest half-width of a force range [N]: MuJoCo rejects an empty range, so a zero yield force is this."""
 _BIG_LENGTH = 1e3  # [m] open end of a one-sided dead band
 
 
 def _write_nonlinear(spec: mujoco.MjSpec, vehicle) -> None:
-    """Write the bump stops, progressive springs and damper laws of every corner (see the module docstring)."""
-    corners = [c for c in vehicle.layout().corners if c.has_wheel and (c.stops or c.damper or c.ks3 > 0)]
+    """Write the bump stops, progressive springs, damper laws and MR dampers of every corner (see the module
+    docstring)."""
+    corners = [c for c in vehicle.layout().corners
+               if c.has_wheel and (c.stops or c.damper or c.ks3 > 0 or isinstance(c.semi_active, MRDamper))]
     if not corners:
         return
     loads = LinearModel(vehicle).static_loads()  # also checks that the stops lie outside static equilibrium
@@ -312,6 +319,10 @@ def _write_nonlinear(spec: mujoco.MjSpec, vehicle) -> None:
             _path_tendon(spec, susp, element("progressive", c.name), [0.0, 0.0, c.ks3], [length_eq, length_eq])
         if c.damper is not None:
             _write_damper_law(spec, c)
+        if isinstance(c.semi_active, MRDamper):
+            mr = c.semi_active
+            fy = max(float(mr.yield_force(0.0)), MIN_FORCE_RANGE)
+            _rate_actuator(spec, element("damper_mr", c.name), susp, mr.preyield, (-fy, fy))
 
 
 def _path_tendon(spec: mujoco.MjSpec, template: str, name: str, stiffness, springlength) -> None:
@@ -322,8 +333,18 @@ def _path_tendon(spec: mujoco.MjSpec, template: str, name: str, stiffness, sprin
     tendon.rgba = [0, 0, 0, 0]
 
 
+def _rate_actuator(spec: mujoco.MjSpec, name: str, tendon: str, slope: float, forcerange) -> None:
+    """An actuator on ``tendon`` with force ``-slope v`` [N] (v the tendon's rate) clamped to ``forcerange`` [N]."""
+    act = spec.add_actuator(name=name, trntype=mujoco.mjtTrn.mjTRN_TENDON, target=tendon)
+    act.gainprm[0], act.biastype = 0.0, mujoco.mjtBias.mjBIAS_AFFINE
+    act.biasprm[:3] = [0.0, 0.0, -slope]
+    act.forcelimited = True
+    act.forcerange = list(forcerange)
+
+
 def _write_damper_law(spec: mujoco.MjSpec, c) -> None:
-    """Damper law ``-c [rho v + (1 - rho) sat(v, vk)] - b v|v|`` as tendon damping and clamped actuators."""
+    """Damper law ``-c [rho v + (1 - rho) sat(v, vk)] - b v|v| - clip(F0 v / vf, -F0, F0)`` as tendon damping and
+    clamped actuators."""
     law = c.damper
     susp = element("susp", c.name)
     spec.tendon(susp).damping = [0.0, law.quadratic, 0.0]
@@ -335,12 +356,11 @@ def _write_damper_law(spec: mujoco.MjSpec, c) -> None:
             if gain == 0.0:
                 continue
             limit = min(abs(gain) * reach, _BIG_FORCE)
-            act = spec.add_actuator(name=element(f"damper_{side}_{part}", c.name),
-                                    trntype=mujoco.mjtTrn.mjTRN_TENDON, target=susp)
-            act.gainprm[0], act.biastype = 0.0, mujoco.mjtBias.mjBIAS_AFFINE
-            act.biasprm[:3] = [0.0, 0.0, -gain]
-            act.forcelimited = True
-            act.forcerange = sorted([0.0, -np.sign(gain) * sign * limit])
+            _rate_actuator(spec, element(f"damper_{side}_{part}", c.name), susp, gain,
+                           sorted([0.0, -np.sign(gain) * sign * limit]))
+    if law.friction > 0:
+        _rate_actuator(spec, element("damper_friction", c.name), susp, law.friction_slope,
+                       (-law.friction, law.friction))
 
 
 def _write_bars(spec: mujoco.MjSpec, layout: Layout) -> None:

@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 from ._checks import ParameterError, nonnegative, positive
-from .elements import BumpStops, Damper, SemiActiveDamper
+from .elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 
 __all__ = [
     "Corner",
@@ -36,6 +36,7 @@ __all__ = [
     "BumpStops",
     "Damper",
     "SemiActiveDamper",
+    "MRDamper",
 ]
 
 GRAVITY = 9.81
@@ -67,7 +68,7 @@ class CornerLayout:
     ks3: float = 0.0
     stops: BumpStops | None = None
     damper: Damper | None = None
-    semi_active: SemiActiveDamper | None = None
+    semi_active: SemiActiveDamper | MRDamper | None = None
 
     @property
     def has_wheel(self) -> bool:
@@ -136,8 +137,9 @@ class Corner:
         Compression and rebound bump stops (default none).
     damper : Damper, optional
         A nonlinear damper law about the mean coefficient ``cs`` (asymmetric, digressive, quadratic; default linear).
-    semi_active : SemiActiveDamper, optional
-        A commanded EH damper adding ``gamma I`` to ``cs`` (default none).
+    semi_active : SemiActiveDamper or MRDamper, optional
+        A commanded semi-active damper (default none): EH, adding ``gamma I`` to ``cs``, or MR, adding a yield force
+        ``F_y(I)``.
     """
 
     mu: float
@@ -148,15 +150,17 @@ class Corner:
     ks3: float = 0.0
     stops: BumpStops | None = None
     damper: Damper | None = None
-    semi_active: SemiActiveDamper | None = None
+    semi_active: SemiActiveDamper | MRDamper | None = None
 
     def __post_init__(self):
         _check_fields(self, {"mu": (positive, "kg"), "ks": (positive, "N/m"), "cs": (nonnegative, "N s/m"),
                              "kt": (positive, "N/m"), "ct": (nonnegative, "N s/m"), "ks3": (nonnegative, "N/m^3")})
-        for name, kind in (("stops", BumpStops), ("damper", Damper), ("semi_active", SemiActiveDamper)):
+        for name, kinds in (("stops", (BumpStops,)), ("damper", (Damper,)),
+                            ("semi_active", (SemiActiveDamper, MRDamper))):
             value = getattr(self, name)
-            if value is not None and not isinstance(value, kind):
-                raise ParameterError(f"{name} must be a vv_mujoco.{kind.__name__} or None, got {type(value).__name__}")
+            if value is not None and not isinstance(value, kinds):
+                allowed = " or ".join(f"vv_mujoco.{k.__name__}" for k in kinds)
+                raise ParameterError(f"{name} must be a {allowed} or None, got {type(value).__name__}")
         if self.stops is not None:
             self.stops.check(self.ks)  # the rebound limit against the static sag: LinearModel, which has the loads
 
@@ -242,7 +246,7 @@ class QuarterCar:
     ks3: float = 0.0
     stops: BumpStops | None = None
     damper: Damper | None = None
-    semi_active: SemiActiveDamper | None = None
+    semi_active: SemiActiveDamper | MRDamper | None = None
 
     def __post_init__(self):
         positive("ms", self.ms, "kg")

@@ -10,9 +10,10 @@ where ``K_s, C_s`` are the suspension (and anti-roll bar) matrices of :class:`~v
 the tires, ``p_j`` the point of corner j on its tire and ``f_g`` the weights. The nonlinear suspension elements of
 :mod:`vv_mujoco.elements` add, along each corner's travel ``x_j = a_j^T (q - q_0)`` from equilibrium (rate ``v_j``),
 
-.. math::  a_j \bigl[F_{stop}(x_j) - k_{s3} x_j^3 + F_d(v_j) + c_s v_j - \gamma I_j(t) v_j\bigr],
+.. math::  a_j \bigl[F_{stop}(x_j) - k_{s3} x_j^3 + F_d(v_j) + c_s v_j + F_{sa}(v_j, I_j(t))\bigr],
 
-the bump stops, the progressive spring, the damper law in place of the linear damper, and an EH damper's command.
+the bump stops, the progressive spring, the damper law (with its friction) in place of the linear damper, and a
+semi-active damper at its commanded current: EH ``F_sa = -gamma I v``, MR ``F_sa = -clip(c_pre v, -F_y(I), F_y(I))``.
 These laws are evaluated here from the parameter objects' documented formulas, never through MuJoCo. Contact loss
 and landing are located as ``solve_ivp`` events and integration restarts there, so each segment is smooth; each bump
 stop's engagement and release is located as an event too (the force is continuous there, so integration goes on).
@@ -75,7 +76,7 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
     t_eval : array_like
         Increasing output times [s], starting at or after 0.
     command : callable, optional
-        ``command(t) -> currents`` [A] per corner for EH semi-active dampers (open loop).
+        ``command(t) -> currents`` [A] per corner for EH or MR semi-active dampers (open loop).
     rtol, atol, max_step : float
         ``solve_ivp`` (DOP853) tolerances and maximum step [s].
     """

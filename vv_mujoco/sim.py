@@ -8,6 +8,7 @@ step, ``t + dt/2``, which removes the half-step lag of a zero-order hold (see ``
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass
 
 import mujoco
@@ -15,7 +16,8 @@ import mujoco.rollout
 import numpy as np
 
 from ._checks import ParameterError, one_of, positive
-from .mjcf import DEFAULT_TIMESTEP, ROAD_MASS, TIRE_MODES, build_model, element
+from .elements import STIFF_SLOPE, MRDamper, SemiActiveDamper, stiff_laws
+from .mjcf import DEFAULT_TIMESTEP, MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, build_model, element
 from ._road_input import RoadInput, Speed, distances
 from .params import GRAVITY
 
@@ -151,6 +153,7 @@ class _Plant:
         self.model = build_model(vehicle, timestep=timestep, tire=tire, tracks=tracks)
         m = self.model
         corners = self.layout.corners
+        _warn_stiff_laws(corners, timestep)
         self.corners = self.layout.corner_names
         self.nc = len(corners)
         jnt = lambda name: m.joint(name)
@@ -167,9 +170,13 @@ class _Plant:
         self.tendon = np.array([m.tendon(element("susp", c.name)).id if c.has_wheel else -1 for c in corners])
         self.tire_u = np.array([m.actuator(element("tire", c.name)).id for c in corners])
         self.active_u = np.array([m.actuator(element("active", c.name)).id for c in corners])
-        eh = [c for c in corners if c.semi_active is not None]
+        eh = [c for c in corners if isinstance(c.semi_active, SemiActiveDamper)]
         self.damper_u = np.array([m.actuator(element("damper_cmd", c.name)).id for c in eh], int)
         self._eh = [(corners.index(c), c.semi_active) for c in eh]
+        mr = [c for c in corners if isinstance(c.semi_active, MRDamper)]
+        self.mr_u = np.array([m.actuator(element("damper_mr", c.name)).id for c in mr], int)
+        self._mr = [(corners.index(c), c.semi_active) for c in mr]
+        self.mr_range = m.actuator_forcerange[self.mr_u].copy()  # the yield forces at zero current
         self.tire_damping = np.array([c.ct for c in corners])
         self.rate_gain = self.tire_damping / np.array([c.kt for c in corners])  # ctrl = z_road + (ct/kt) z_road'
         sensor = lambda name: slice(m.sensor(name).adr[0], m.sensor(name).adr[0] + m.sensor(name).dim[0])
@@ -304,10 +311,20 @@ class _Plant:
         out[~w] = q[self.wheel_v[~w] if rate else self.wheel_q[~w]] - offset - road[~w]
         return out
 
-    def added_damping(self, currents) -> np.ndarray:
-        """EH dampers: the damping ``gamma I`` [N s/m] for command currents [A] per corner, I in ``[0, i_max]``."""
+    def apply_command(self, data: mujoco.MjData, currents) -> None:
+        """Set the semi-active dampers for command currents [A] per corner (each clipped to ``[0, i_max]``): an EH
+        damper's ``gamma I`` [N s/m] is its ``damper_cmd`` control, an MR damper's yield force ``F_y(I)`` [N] the force
+        range of its ``damper_mr`` actuator (a model parameter; :meth:`reset_command` restores it)."""
         currents = np.broadcast_to(np.asarray(currents, dtype=float), (self.nc,))
-        return np.array([eh.damping(currents[j]) for j, eh in self._eh])
+        if self._eh:
+            data.ctrl[self.damper_u] = [eh.damping(currents[j]) for j, eh in self._eh]
+        for u, (j, mr) in zip(self.mr_u, self._mr):
+            fy = max(float(mr.yield_force(currents[j])), MIN_FORCE_RANGE)
+            self.model.actuator_forcerange[u] = (-fy, fy)
+
+    def reset_command(self) -> None:
+        """Restore the MR dampers' zero-current force ranges."""
+        self.model.actuator_forcerange[self.mr_u] = self.mr_range
 
     def tire_damper(self, qvel, road_rate) -> np.ndarray:
         """Contact mode: the tire damper force ``ct (z_road' - z_wheel')`` [N], the tire actuators' controls."""
@@ -315,6 +332,16 @@ class _Plant:
 
     def wheel_vel(self, qvel, road_rate) -> np.ndarray:
         return np.where(self.has_wheel, qvel[self.wheel_v], road_rate)
+
+
+def _warn_stiff_laws(corners, timestep: float) -> None:
+    """Warn when a friction or MR pre-yield slope is too stiff for ``timestep`` (see :data:`elements.STIFF_SLOPE`)."""
+    for c in corners:
+        for name, ratio in stiff_laws(c, timestep):
+            limit = STIFF_SLOPE * timestep / ratio
+            warnings.warn(f"corner {c.name or 'quarter car'!r}: {name} x timestep / mu = {ratio:.3g} > {STIFF_SLOPE}; "
+                          f"MuJoCo integrates this pre-yield slope to first order (errors of several %): use "
+                          f"timestep <= {limit:.3g} s or a softer slope", RuntimeWarning, stacklevel=4)
 
 
 def _tracks(road: RoadInput) -> tuple:
@@ -394,9 +421,11 @@ class Simulator:
             suspension forces [N] per corner (+ extends the suspension). None runs the passive vehicle open loop
             in one ``mujoco.rollout`` call.
         command : callable, optional
-            ``command(t, state) -> currents`` [A] per corner for the corners' EH semi-active dampers
-            (:class:`~vv_mujoco.elements.SemiActiveDamper`); each adds ``gamma I`` damping, I clipped to
-            ``[0, i_max]``. Corners without one ignore their entry.
+            ``command(t, state) -> currents`` [A] per corner for the corners' semi-active dampers, I clipped to
+            ``[0, i_max]``: an EH damper (:class:`~vv_mujoco.elements.SemiActiveDamper`) adds ``gamma I`` damping,
+            an MR damper (:class:`~vv_mujoco.elements.MRDamper`) has the yield force ``F_y(I)``. Corners without
+            one ignore their entry. Without a command the MR dampers run at zero current (natively, in
+            ``mujoco.rollout``); with one, the run steps in Python.
 
         Raises
         ------
@@ -440,23 +469,26 @@ class Simulator:
         states = np.empty((nstep, plant.initial_state.size))
         sensors = np.empty((nstep, m.nsensordata))
         contact = plant.tire == "contact"
-        for k in range(nstep):
-            if contact:
-                d.qfrc_applied[:] = run["qfrc"][k]
-                d.mocap_pos[:] = run["mocap"][k].reshape(-1, 3)
-            mujoco.mj_step1(m, d)
-            state.road, state.road_rate = z[k], rate[k]
-            d.ctrl[:] = ctrl[k]
-            if contact:
-                d.ctrl[plant.tire_u] = plant.tire_damper(d.qvel, rate[k])
-            d.ctrl[plant.active_u] = controller(d.time, state)
-            if command is not None:
-                d.ctrl[plant.damper_u] = plant.added_damping(command(d.time, state))
-            mujoco.mj_step2(m, d)
-            mujoco.mj_getState(m, d, states[k], _STATE)
-            sensors[k] = d.sensordata
-            if not np.isfinite(states[k]).all():
-                raise SimulationError(f"simulation diverged at t = {d.time:.6g} s (non-finite state)")
+        try:
+            for k in range(nstep):
+                if contact:
+                    d.qfrc_applied[:] = run["qfrc"][k]
+                    d.mocap_pos[:] = run["mocap"][k].reshape(-1, 3)
+                mujoco.mj_step1(m, d)
+                state.road, state.road_rate = z[k], rate[k]
+                d.ctrl[:] = ctrl[k]
+                if contact:
+                    d.ctrl[plant.tire_u] = plant.tire_damper(d.qvel, rate[k])
+                d.ctrl[plant.active_u] = controller(d.time, state)
+                if command is not None:
+                    plant.apply_command(d, command(d.time, state))
+                mujoco.mj_step2(m, d)
+                mujoco.mj_getState(m, d, states[k], _STATE)
+                sensors[k] = d.sensordata
+                if not np.isfinite(states[k]).all():
+                    raise SimulationError(f"simulation diverged at t = {d.time:.6g} s (non-finite state)")
+        finally:
+            plant.reset_command()
         self._check_warnings([d])
         return states, sensors
 

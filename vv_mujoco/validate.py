@@ -163,7 +163,7 @@ def check_nonlinear(vehicle, road, speed, duration: float, *, command=None, time
                     outputs=None) -> dict:
     """MuJoCo vs the solve_ivp reference for a vehicle with nonlinear elements over ``road``.
 
-    ``command(t) -> currents`` [A] drives the EH dampers open loop in both. Returns, per output (default: body
+    ``command(t) -> currents`` [A] drives the EH or MR dampers open loop in both. Returns, per output (default: body
     acceleration, travel and tire force per corner), ``rms_error`` = RMS(sim - ref) / RMS(ref) and ``peak_error`` =
     max|sim| / max|ref| - 1, with the reference's contact and bump-stop events.
     """
