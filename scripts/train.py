@@ -176,7 +176,8 @@ def main(argv=None) -> int:
     if normalize:
         env.save(str(out / "vecnormalize.pkl"))
         norm = env
-    record = {"env_id": args.env_id, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed, "n_envs": n_envs,
+    record = {"env_id": args.env_id, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed,
+              "n_envs": n_envs,
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}

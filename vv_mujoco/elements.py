@@ -10,7 +10,8 @@ Travel ``x`` is the suspension travel from static equilibrium, positive in exten
 below act along the suspension, positive when they push the body up and the wheel down.
 
 Friction and the MR damper's yield force are Coulomb forces regularized as a *bi-viscous* law (the idealized ER/MR
-damper model of Wereley, Pang & Kamath 1998): the force grows with slope ``c_pre`` (the pre-yield damping) up to the yield force and stays there,
+damper model of Wereley, Pang & Kamath 1998): the force grows with slope ``c_pre`` (the pre-yield damping) up to
+the yield force and stays there,
 
 .. math::  F_y(v) = -\\mathrm{clip}(c_{pre} v,\\; -F_0,\\; F_0),
 
@@ -272,7 +273,8 @@ def stiff_laws(corner, timestep: float) -> list:
         slopes.append(("Damper.friction / friction_speed", corner.damper.friction_slope))
     if isinstance(corner.semi_active, MRDamper):
         slopes.append(("MRDamper.preyield", corner.semi_active.preyield))
-    return [(name, slope * timestep / corner.mu) for name, slope in slopes if slope * timestep / corner.mu > STIFF_SLOPE]
+    ratios = [(name, slope * timestep / corner.mu) for name, slope in slopes]
+    return [(name, ratio) for name, ratio in ratios if ratio > STIFF_SLOPE]
 
 
 def yield_force(v, slope: float, limit):
