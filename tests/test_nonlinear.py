@@ -29,11 +29,6 @@ ELEMENTS = {
 COMMANDED = ("eh_semi_active", "eh_with_friction", "mr_semi_active")
 """Elements driven by :func:`_current`; ``mr_fixed_current`` runs at zero current, natively in ``mujoco.rollout``."""
 
-STICK_SLIP_TIMESTEP = 1e-4
-"""[s] Timestep of the MR cases: a stick-slip law's error is first order in dt (about 4.6 % per ms on the bump, plus
-:data:`vv_mujoco.elements.STIFF_SLOPE`'s pre-yield term), 1.5 % at the default 0.25 ms (see the README)."""
-
-
 def _current(t):
     """An open-loop semi-active command [A] sweeping the full range at 3 Hz."""
     return 1.0 + np.sin(2 * np.pi * 3.0 * t)
@@ -74,8 +69,7 @@ def test_element_matches_the_independent_reference(element, road):
     sweep, and the EH damper with friction on the sweep."""
     profile, speed, duration = INPUTS[road]
     command = _current if element in COMMANDED else None
-    timestep = STICK_SLIP_TIMESTEP if element.startswith("mr_") else vv.mjcf.DEFAULT_TIMESTEP
-    result = validate.check_nonlinear(_car(element), profile, speed, duration, command=command, timestep=timestep)
+    result = validate.check_nonlinear(_car(element), profile, speed, duration, command=command)
     for output, error in result["errors"].items():
         assert error["rms_error"] < 1e-2, (output, error)
         assert abs(error["peak_error"]) < 2e-2, (output, error)
@@ -106,13 +100,21 @@ def test_damper_law_is_the_documented_piecewise_law():
         assert sum(data.actuator_force[model.actuator(n).id] for n in names) == pytest.approx(force, rel=1e-12)
 
 
+def test_stick_slip_laws_run_at_the_finer_default_timestep():
+    """Asserts a vehicle with friction or an MR damper defaults to 0.1 ms, the others to 0.25 ms."""
+    road = vv.roads.CosineBump(0.01, 1.0)
+    assert vv.Simulator(_car("friction_damper"), road, 10.0).timestep == 1e-4
+    assert vv.Simulator(_car("mr_semi_active"), road, 10.0).timestep == 1e-4
+    assert vv.Simulator(_car("eh_semi_active"), road, 10.0).timestep == 2.5e-4
+
+
 def test_friction_and_mr_forces_are_the_documented_bi_viscous_law():
     """Asserts MuJoCo's friction and MR actuators give -clip(c_pre v, -F, F) at speeds below and above the yield
     speed, the MR yield force set by the command current through the force range, and restored after a run."""
     import mujoco
     car = vv.QuarterCar(**{**BASE, "damper": Damper(friction=150.0, friction_speed=0.02),
                            "semi_active": MRDamper(alpha=400.0, i_max=2.0, yield_off=50.0, preyield=1e4)})
-    sim = vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0)
+    sim = vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0, timestep=2.5e-4)
     plant, model = sim.plant, sim.plant.model
     data = mujoco.MjData(model)
     friction, mr = model.actuator("damper_friction").id, model.actuator("damper_mr").id
@@ -141,7 +143,7 @@ def test_stiff_preyield_slope_warns_with_the_timestep_to_use():
     """Asserts a pre-yield slope too stiff for the timestep warns, naming the field and a timestep that fits."""
     car = vv.QuarterCar(**{**BASE, "semi_active": MRDamper(alpha=400.0, i_max=2.0, preyield=5e4)})
     with pytest.warns(RuntimeWarning, match=r"MRDamper.preyield x timestep / mu = 0.278 > 0.1.*timestep <= 9e-05"):
-        vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0)
+        vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0, timestep=2.5e-4)
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -38,7 +38,8 @@ import numpy as np
 
 from ._checks import ParameterError, in_range, nonnegative, positive
 
-__all__ = ["BumpStops", "Damper", "SemiActiveDamper", "MRDamper", "STIFF_SLOPE", "damper_force", "stiff_laws",
+__all__ = ["BumpStops", "Damper", "SemiActiveDamper", "MRDamper", "STIFF_SLOPE", "damper_force", "stick_slip_law",
+           "stiff_laws",
            "yield_force", "hysteresis_loop", "loop_energy", "plot_hysteresis"]
 
 
@@ -263,6 +264,11 @@ with a commanded MR damper over the bump of ``tests/test_nonlinear.py`` (body ac
 solve_ivp): about 6.5 % per unit of this ratio, on top of a stick-slip error first order in dt (about 4.6 % per ms);
 1.5 % at the defaults (10 kN s/m, 0.25 ms), 0.62 % at 0.1 ms, 2.9 % at 50 kN s/m and 0.25 ms.
 :class:`vv_mujoco.Simulator` warns above this ratio (about 0.65 % more error)."""
+
+
+def stick_slip_law(corner) -> bool:
+    """Whether a corner has a stick-slip (bi-viscous) law: damper friction or an MR damper."""
+    return (corner.damper is not None and corner.damper.friction > 0) or isinstance(corner.semi_active, MRDamper)
 
 
 def stiff_laws(corner, timestep: float) -> list:

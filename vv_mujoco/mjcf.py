@@ -55,15 +55,21 @@ import numpy as np
 
 from ._checks import ParameterError, one_of, positive
 from .linear import LinearModel
-from .elements import MRDamper
+from .elements import MRDamper, stick_slip_law
 from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar
 
-__all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "DEFAULT_TIMESTEP", "MODEL_FILES",
+__all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "default_timestep",
+           "DEFAULT_TIMESTEP", "STICK_SLIP_TIMESTEP", "MODEL_FILES",
            "TIRE_MODES", "TREAD_MASS", "TREAD_RATED_LOAD", "TREAD_ACCEL", "ROAD_MASS"]
 
 DEFAULT_TIMESTEP = 2.5e-4
 """Default physics timestep [s]. At 0.25 ms the implicitfast integrator keeps every damped eigenvalue within about
 0.2 % of the continuous model (the error is first order in dt: 0.8 % at 1 ms for an 11 Hz wheel hop)."""
+
+STICK_SLIP_TIMESTEP = 1e-4
+"""Default physics timestep [s] of a vehicle with friction or an MR damper. A stick-slip law's error is first order in
+dt and larger than the linear model's: the commanded MR damper over the bump of ``tests/test_nonlinear.py`` measures
+1.5 % RMS body-acceleration error at 0.25 ms and 0.62 % at 0.1 ms (see :data:`vv_mujoco.elements.STIFF_SLOPE`)."""
 
 MODEL_FILES = {
     OneEighthCar: "one_eighth_car.xml",
@@ -133,15 +139,22 @@ def element(base: str, corner: str) -> str:
     return f"{base}_{corner}" if corner else base
 
 
-def build_model(vehicle, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "point", tracks=None) -> mujoco.MjModel:
+def default_timestep(vehicle) -> float:
+    """The physics timestep [s] a vehicle runs at by default: :data:`STICK_SLIP_TIMESTEP` when a corner has friction
+    or an MR damper, else :data:`DEFAULT_TIMESTEP`."""
+    stick_slip = any(c.has_wheel and stick_slip_law(c) for c in vehicle.layout().corners)
+    return STICK_SLIP_TIMESTEP if stick_slip else DEFAULT_TIMESTEP
+
+
+def build_model(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None) -> mujoco.MjModel:
     """Compile the MuJoCo model of ``vehicle`` with every physical parameter written from it.
 
     Parameters
     ----------
     vehicle : OneEighthCar, QuarterCar, BicycleCar, HalfCar or FullCar
         The parameter object.
-    timestep : float
-        Physics timestep [s], > 0 (default :data:`DEFAULT_TIMESTEP`).
+    timestep : float, optional
+        Physics timestep [s], > 0 (default :func:`default_timestep`).
     tire : {"point", "contact"}
         Tire mode (see the module docstring).
     tracks : sequence of Profile, optional
@@ -168,13 +181,13 @@ def _exclude_road_inertia(model: mujoco.MjModel) -> None:
     model.stat.meaninertia = float(np.mean([model.dof_M0[i] for i in range(model.nv) if i not in road]))
 
 
-def build_spec(vehicle, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "point", tracks=None) -> mujoco.MjSpec:
+def build_spec(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None) -> mujoco.MjSpec:
     """The editable ``mujoco.MjSpec`` behind :func:`build_model` (for users who add elements before compiling)."""
     if type(vehicle) not in MODEL_FILES:
         raise ParameterError(f"vehicle must be one of {[c.__name__ for c in MODEL_FILES]}, "
                              f"got {type(vehicle).__name__}")
     spec = mujoco.MjSpec.from_file(str(model_path(MODEL_FILES[type(vehicle)])))
-    spec.option.timestep = positive("timestep", timestep, "s")
+    spec.option.timestep = default_timestep(vehicle) if timestep is None else positive("timestep", timestep, "s")
     spec.option.gravity = [0.0, 0.0, -GRAVITY]
     layout = vehicle.layout()
     _write_body(spec, layout)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ._checks import ParameterError, one_of, positive
 from .elements import STIFF_SLOPE, MRDamper, SemiActiveDamper, stiff_laws
-from .mjcf import DEFAULT_TIMESTEP, MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, build_model, element
+from .mjcf import MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, build_model, element
 from ._road_input import RoadInput, Speed, distances
 from .params import GRAVITY
 
@@ -153,7 +153,7 @@ class _Plant:
         self.model = build_model(vehicle, timestep=timestep, tire=tire, tracks=tracks)
         m = self.model
         corners = self.layout.corners
-        _warn_stiff_laws(corners, timestep)
+        _warn_stiff_laws(corners, float(m.opt.timestep))
         self.corners = self.layout.corner_names
         self.nc = len(corners)
         jnt = lambda name: m.joint(name)
@@ -365,7 +365,8 @@ class Simulator:
         travelled is its integral, and each corner meets the road the front corners saw once the car has moved on
         by their distance behind the front axle.
     timestep : float
-        Physics timestep [s] (default :data:`~vv_mujoco.mjcf.DEFAULT_TIMESTEP`, 0.25 ms).
+        Physics timestep [s] (default :func:`~vv_mujoco.mjcf.default_timestep`: 0.25 ms, 0.1 ms with friction or
+        an MR damper).
     tire : {"point", "contact"}
         ``"point"``: the tire force acts from the road height under the contact point (fast, batchable).
         ``"contact"``: MuJoCo collision of a tread with an hfield built from each track (see :mod:`vv_mujoco.mjcf`);
@@ -382,7 +383,7 @@ class Simulator:
     (4000,)
     """
 
-    def __init__(self, vehicle, road, speed: float, *, timestep: float = DEFAULT_TIMESTEP, tire: str = "point"):
+    def __init__(self, vehicle, road, speed: float, *, timestep: float | None = None, tire: str = "point"):
         self.speed = Speed(speed)
         self.road = RoadInput(road)
         self.tire = one_of("tire", tire, set(TIRE_MODES))

@@ -159,7 +159,7 @@ def check_bump(vehicle, *, height: float = 0.05, length: float = 1.0, speed: flo
     return {"max_error_over_peak": errors, "airborne_time": airborne, "reference_events": reference.contact_events}
 
 
-def check_nonlinear(vehicle, road, speed, duration: float, *, command=None, timestep: float = DEFAULT_TIMESTEP,
+def check_nonlinear(vehicle, road, speed, duration: float, *, command=None, timestep: float | None = None,
                     outputs=None) -> dict:
     """MuJoCo vs the solve_ivp reference for a vehicle with nonlinear elements over ``road``.
 
