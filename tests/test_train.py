@@ -28,7 +28,7 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
     assert _train_script().main(args) == 0
     record = json.loads((out / "train.json").read_text())
     assert record["algo"] == "sac" and record["settings"]["train_freq"] == 4
-    assert record["settings"]["policy_kwargs"]["net_arch"] == [64, 64]
+    assert record["settings"]["policy_kwargs"]["net_arch"] == {"pi": [64, 64], "qf": [64, 64]}
     assert set(record["comparison"]) == {"passive", "learned", "change_percent"}
     assert (out / "model.zip").is_file() and (out / "evaluations.npz").is_file()
     assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["model_1500_steps.zip", "model_3000_steps.zip"]
@@ -61,3 +61,14 @@ def test_train_script_rejects_an_unknown_environment(capsys):
     """Asserts an unknown id exits 2 and lists the registered vv_mujoco ids."""
     assert _train_script().main(["vv_mujoco/NoSuchCar-v0", "--steps", "10"]) == 2
     assert "vv_mujoco/QuarterCarActive-v0" in capsys.readouterr().err
+
+
+def test_overrides_become_spec_tables_with_json_values():
+    """Asserts `--override TABLE.KEY=VALUE` parses JSON values (strings stay strings) into nested spec overrides,
+    and a malformed item stops with a message naming it."""
+    parse = _train_script().parse_overrides
+    got = parse(["reward.tire_load=30", 'observation.signals=["state","action"]', "vehicle.preset=bus_quarter_car"])
+    assert got == {"reward": {"tire_load": 30}, "observation": {"signals": ["state", "action"]},
+                   "vehicle": {"preset": "bus_quarter_car"}}
+    with pytest.raises(SystemExit, match="tire_load"):
+        parse(["tire_load=30"])
