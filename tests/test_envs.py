@@ -47,6 +47,19 @@ def test_gymnasium_and_sb3_check_env_pass_without_warnings(env_id):
             check_env(gym.make(env_id, render_mode="rgb_array", width=160, height=120).unwrapped)
 
 
+def test_action_rate_cost_is_the_squared_change_of_the_action():
+    """Asserts the action-rate term is -w mean_c (a - a_prev)^2, starting from a = 0 at reset, for both step paths
+    (an action, and a physical force through step_command)."""
+    env = vv.make_env("vv_mujoco/QuarterCarActive-v0", overrides={"reward": {"action_rate": 2.0}})
+    env.reset(seed=0)
+    limit = env.unwrapped.config.actuator["force_limit"]
+    for action, expected in ((0.25, 2.0 * 0.25**2), (0.25, 0.0), (-0.5, 2.0 * 0.75**2)):
+        info = env.step(np.array([action], dtype=np.float32))[4]
+        assert info["reward_action_rate"] == pytest.approx(-expected, rel=1e-6)
+    info = env.unwrapped.step_command([0.5 * limit])[4]
+    assert info["reward_action_rate"] == pytest.approx(-2.0, rel=1e-12)
+
+
 @pytest.mark.parametrize("env_id", IDS)
 def test_thousand_random_steps_stay_in_the_observation_space(env_id):
     """Asserts 1000 random steps give finite float32 observations inside the space, finite rewards equal to the sum

@@ -66,7 +66,7 @@ DEFAULTS = {
     "observation": {"signals": ["body_accel", "travel", "travel_rate"], "preview_distance": 0.0,
                     "preview_points": 0, "clip": 10.0},
     "reward": {"weighting": "Wk", "body_accel": 1.0, "pitch_accel": 0.0, "roll_accel": 0.0, "travel": 0.0,
-               "travel_soft_limit": 0.0, "tire_load": 0.0, "force": 0.0, "power": 0.0},
+               "travel_soft_limit": 0.0, "tire_load": 0.0, "force": 0.0, "power": 0.0, "action_rate": 0.0},
     "limits": {"bump_stop": 0.08, "terminate": True, "penalty": 100.0},
     "timing": {"physics_hz": 1000, "control_hz": 100, "episode_seconds": 10.0},
 }
@@ -404,7 +404,7 @@ def _reward(chk: _Checker, table: dict, actuator: dict, limits: dict) -> dict:
     chk.keys("reward", table, DEFAULTS["reward"])
     rew = _merge(DEFAULTS["reward"], table)
     rew["weighting"] = chk.choice("reward.weighting", rew["weighting"], _WEIGHTINGS)
-    for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "tire_load", "force", "power"):
+    for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "tire_load", "force", "power", "action_rate"):
         rew[key] = chk.number(f"reward.{key}", rew[key], 0.0, 1e6, "(weight)")
     rew["travel_soft_limit"] = chk.number("reward.travel_soft_limit", rew["travel_soft_limit"], 0.0,
                                           limits["bump_stop"], "m (at most limits.bump_stop)")

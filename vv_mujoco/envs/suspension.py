@@ -56,6 +56,7 @@ the sum of these terms (each in ``info`` as ``reward_<term>``, all <= 0):
 | ``tire_load`` | ``-w_tire_load mean_c <((F_tire - F_static) / F_static)^2>`` |
 | ``force`` | ``-w_force mean_c <(F / force_limit)^2>`` (active only) |
 | ``power`` | ``-w_power mean_c <abs(F v)> / (force_limit * 1 m/s)`` (active only) |
+| ``action_rate`` | ``-w_action_rate mean_c (a - a_prev)^2``, the change of the action since the previous control step (a smoothness cost against chattering) |
 | ``penalty`` | ``-penalty`` in a step where ``abs(travel) > limits.bump_stop`` at some physics step (a bump-stop strike); when the episode terminates (strike with ``limits.terminate``, or divergence) ``-penalty * (1 + steps left)``, as if the strike lasted to the episode's end, so ending an episode early never pays |
 
 ## Starting State
@@ -127,7 +128,7 @@ from .spec import TRAIN_ROAD_SEEDS, EnvConfig, load_spec
 
 __all__ = ["SuspensionEnv", "REWARD_TERMS"]
 
-REWARD_TERMS = ("comfort", "pitch", "roll", "travel", "tire_load", "force", "power", "penalty")
+REWARD_TERMS = ("comfort", "pitch", "roll", "travel", "tire_load", "force", "power", "action_rate", "penalty")
 """Names of the reward terms; ``info["reward_<term>"]`` holds each, and the reward is their sum in this order."""
 
 _STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -404,6 +405,8 @@ class SuspensionEnv(gym.Env):
         self._w_comfort = rew["body_accel"] / fs
         self._w_travel_soft = rew["travel"] / (nc * fs) if soft > 0 else 0.0
         self._w_power = rew["power"] / (nc * fs) if self._z_rate is not None else 0.0
+        self._w_rate = rew["action_rate"] / nc
+        self._a_prev = np.zeros(nc)
         self._penalty = cfg.limits["penalty"]
         self._terminate_on_strike = cfg.limits["terminate"]
         self._x_stop = x_stop
@@ -643,6 +646,7 @@ class SuspensionEnv(gym.Env):
         """
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step() (the episode has ended)")
+        self._a_prev[:] = self._a
         a = _clip(action, -1.0, 1.0, out=self._a)
         chunk = self._chunks[self._k]
         if self._act_fancy:
@@ -668,6 +672,7 @@ class SuspensionEnv(gym.Env):
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step() (the episode has ended)")
         u = np.array(command, dtype=np.float64).reshape(self.nc)
+        self._a_prev[:] = self._a
         if self.active:
             u = np.clip(u, -self._force_limit, self._force_limit)
             self._a[:] = u / self._force_limit
@@ -706,7 +711,10 @@ class SuspensionEnv(gym.Env):
             terms[3] = self._w_travel_soft * float(np.sum(e * e))
         if self._w_power:
             terms[6] = self._w_power * float(np.abs(Z[:, self._z_force] * Z[:, self._z_rate]).sum())
-        c0, c1, c2, c3, c4, c5, c6, everything = terms.tolist()
+        c0, c1, c2, c3, c4, c5, c6, c7, everything = terms.tolist()
+        if self._w_rate:
+            da = self._a - self._a_prev
+            c7 = self._w_rate * float(np.dot(da, da))
         w0, w1, w2 = self._warnings
         bad = w0.number + w1.number + w2.number
         diverged = not (everything < _DIVERGED) or bad != self._bad
@@ -720,17 +728,18 @@ class SuspensionEnv(gym.Env):
             penalty = self._penalty * (1 + self.max_episode_steps - self._k if terminated else 1)
         truncated = self._k >= self.max_episode_steps and not terminated
         if diverged:
-            c0 = c1 = c2 = c3 = c4 = c5 = c6 = accel_sq = 0.0
+            c0 = c1 = c2 = c3 = c4 = c5 = c6 = c7 = accel_sq = 0.0
             travel_sq = math.inf
             obs = self._last_obs
         else:
             obs = self._observe(self._zrow_obs, last_state)
             self._last_obs = obs
         info = {"reward_comfort": -c0, "reward_pitch": -c1, "reward_roll": -c2, "reward_travel": -c3,
-                "reward_tire_load": -c4, "reward_force": -c5, "reward_power": -c6, "reward_penalty": -penalty,
+                "reward_tire_load": -c4, "reward_force": -c5, "reward_power": -c6, "reward_action_rate": -c7,
+                "reward_penalty": -penalty,
                 "accel_rms_step": math.sqrt(accel_sq / fs), "travel_max": math.sqrt(travel_sq) * self._x_stop,
                 "bump_stop_strike": strike, "diverged": diverged}
-        reward = -c0 - c1 - c2 - c3 - c4 - c5 - c6 - penalty
+        reward = -c0 - c1 - c2 - c3 - c4 - c5 - c6 - c7 - penalty
         self._return += reward
         if terminated or truncated:
             self._needs_reset = True
