@@ -646,7 +646,8 @@ class SuspensionEnv(gym.Env):
         """
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step() (the episode has ended)")
-        self._a_prev[:] = self._a
+        if self._w_rate:
+            self._a_prev[:] = self._a
         a = _clip(action, -1.0, 1.0, out=self._a)
         chunk = self._chunks[self._k]
         if self._act_fancy:
