@@ -30,17 +30,14 @@ ALGOS = ("sac", "td3", "ppo")
 def _algo_settings(algo: str, args) -> dict:
     """Hyperparameters per algorithm: small networks and infrequent updates, fast on 2 CPU cores."""
     critic = [64, 64]
+    if algo == "ppo":
+        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, vf=critic)), n_steps=1024, batch_size=256,
+                    n_epochs=5, learning_rate=3e-4, gamma=args.gamma, gae_lambda=0.95, ent_coef=0.0, use_sde=args.sde)
+    off_policy = dict(policy_kwargs=dict(net_arch=dict(pi=args.net, qf=critic)), batch_size=128, train_freq=4,
+                      gradient_steps=2, learning_starts=2000, buffer_size=min(args.steps, 300_000), gamma=args.gamma)
     if algo == "sac":
-        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, qf=critic)), batch_size=128, train_freq=4,
-                    gradient_steps=2, learning_starts=2000, buffer_size=min(args.steps, 300_000),
-                    learning_rate=3e-4, gamma=args.gamma, tau=0.005, use_sde=args.sde)
-    if algo == "td3":
-        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, qf=critic)), batch_size=128, train_freq=4,
-                    gradient_steps=2, learning_starts=2000, buffer_size=min(args.steps, 300_000),
-                    learning_rate=1e-3, gamma=args.gamma)
-    return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, vf=critic)), n_steps=1024, batch_size=256,
-                n_epochs=5, learning_rate=3e-4, gamma=args.gamma, gae_lambda=0.95, ent_coef=0.0, use_sde=args.sde)
-
+        return dict(off_policy, learning_rate=3e-4, tau=0.005, use_sde=args.sde)
+    return dict(off_policy, learning_rate=1e-3)
 
 def parse_overrides(items) -> dict:
     """``["reward.tire_load=40", "road.classes=[\"C\"]"]`` -> nested spec overrides (values parsed as JSON)."""
