@@ -21,10 +21,12 @@ def _train_script():
 
 def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, capsys):
     """Asserts 3000 SAC steps on the quarter car write the model, evaluations on held-out roads, checkpoints and a
-    passive comparison, and that `vv-mujoco rollout PATH.zip` runs the saved policy and prints its metrics."""
+    passive comparison, and that `vv-mujoco rollout PATH.zip` runs the saved policy in the env it was trained in
+    (the recorded override of the control rate: 2 s are 100 steps at 50 Hz) and prints its metrics."""
     out = tmp_path / "sac"
     args = ["vv_mujoco/QuarterCarActive-v0", "--algo", "sac", "--steps", "3000", "--eval-freq", "1500",
-            "--eval-episodes", "1", "--checkpoint-freq", "1500", "--compare", "1", "--out", str(out)]
+            "--eval-episodes", "1", "--checkpoint-freq", "1500", "--compare", "1", "--out", str(out),
+            "--override", "timing.control_hz=50"]
     assert _train_script().main(args) == 0
     record = json.loads((out / "train.json").read_text())
     assert record["algo"] == "sac" and record["settings"]["train_freq"] == 4
@@ -38,7 +40,8 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
     assert cli.main(["rollout", "vv_mujoco/QuarterCarActive-v0", "--policy", str(out / "model.zip"),
                      "--seconds", "2", "--json", str(metrics)]) == 0
     played = json.loads(metrics.read_text())
-    assert played["steps"] == 200 and np.isfinite(played["a_w"]) and "a_w" in capsys.readouterr().out
+    assert record["overrides"] == {"timing": {"control_hz": 50}}
+    assert played["steps"] == 100 and np.isfinite(played["a_w"]) and "a_w" in capsys.readouterr().out
 
 
 @pytest.mark.slow

@@ -98,19 +98,21 @@ def rollout_command(args) -> int:
 
     os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
     import vv_mujoco as vv
-    from .envs.policies import as_policy, run_episode
+    from .envs.policies import as_policy, run_episode, training_overrides
 
     base_kwargs = {"render_mode": "rgb_array"} if args.video else {}
     if args.video:
         base_kwargs.update(width=args.width, height=args.height, camera=args.camera)
-    probe = vv.make_env(args.env_id)
+    trained = training_overrides(args.policy)  # a saved policy runs in the env it was trained in
+    probe = vv.make_env(args.env_id, overrides=trained)
     control_hz = probe.unwrapped.config.timing["control_hz"]
     probe.close()
     steps = int(round(args.seconds * control_hz))
     if steps < 1 or abs(steps - args.seconds * control_hz) > 1e-6 * max(1.0, steps):
         raise ParameterError(f"--seconds must be a positive whole number of control periods of {1 / control_hz:g} s, "
                              f"got {args.seconds!r}")
-    env = vv.make_env(args.env_id, overrides={"timing": {"episode_seconds": steps / control_hz}}, **base_kwargs)
+    timing = {**trained.get("timing", {}), "episode_seconds": steps / control_hz}
+    env = vv.make_env(args.env_id, overrides={**trained, "timing": timing}, **base_kwargs)
     policy = as_policy(args.policy, env)
     every = max(1, int(round(control_hz / args.fps))) if args.video else 0
     bar = None

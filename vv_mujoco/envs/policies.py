@@ -18,7 +18,7 @@ import numpy as np
 from .._checks import ParameterError
 
 __all__ = ["ZeroOrderHold", "ControllerPolicy", "SB3Policy", "make_policy", "as_policy", "run_episode",
-           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "load_sb3"]
+           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "load_sb3", "training_overrides"]
 
 MODEL_POLICIES = ("passive", "skyhook", "lqr")
 """Names of the model-based policies of :func:`make_policy`."""
@@ -132,6 +132,17 @@ def make_policy(name: str, env, **options):
         return ControllerPolicy(control.LQR(vehicle, options.get("weights")), name)
     raise ParameterError(f"policy must be one of {list(MODEL_POLICIES)} or a path to a saved model (.zip), "
                          f"got {name!r}")
+
+
+def training_overrides(spec: str) -> dict:
+    """The spec overrides a saved model was trained with (``overrides`` in the ``train.json`` beside it written by
+    ``scripts/train.py``); empty for a model-based policy name or a model without that record."""
+    import json
+
+    meta = Path(spec).parent / "train.json"
+    if spec in MODEL_POLICIES or not meta.is_file():
+        return {}
+    return json.loads(meta.read_text()).get("overrides") or {}
 
 
 def load_sb3(path):
