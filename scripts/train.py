@@ -39,6 +39,27 @@ def _algo_settings(algo: str, args) -> dict:
         return dict(off_policy, learning_rate=3e-4, tau=0.005, use_sde=args.sde)
     return dict(off_policy, learning_rate=1e-3)
 
+def start_passive(model) -> None:
+    """Zero the policy's output layer, so training starts from the passive car (action 0 everywhere).
+
+    TD3's target actor is reset to the same weights; SAC keeps its exploration noise around the zero mean.
+    """
+    import torch
+
+    policy = model.policy
+    if hasattr(policy, "action_net"):
+        layers = [policy.action_net]
+    elif hasattr(model, "actor_target"):
+        layers = [next(m for m in reversed(actor.mu) if isinstance(m, torch.nn.Linear))
+                  for actor in (model.actor, model.actor_target)]
+    else:
+        layers = [model.actor.mu]
+    with torch.no_grad():
+        for layer in layers:
+            layer.weight.zero_()
+            layer.bias.zero_()
+
+
 def parse_overrides(items) -> dict:
     """``["reward.tire_load=40", "road.classes=[\"C\"]"]`` -> nested spec overrides (values parsed as JSON)."""
     out: dict = {}
@@ -113,6 +134,8 @@ def main(argv=None) -> int:
     parser.add_argument("--gamma", type=float, default=0.99, help="discount factor")
     parser.add_argument("--net", type=int, nargs="*", default=[64, 64],
                         help="hidden layers of the policy (none: a linear policy); critics are 64x64")
+    parser.add_argument("--start-passive", action="store_true",
+                        help="zero the policy's output layer: training starts from the passive car")
     parser.add_argument("--sde", action="store_true", help="state-dependent exploration (gSDE; SAC and PPO)")
     parser.add_argument("--override", action="append", default=[], metavar="TABLE.KEY=VALUE",
                         help="override a spec entry (JSON value), e.g. reward.tire_load=40; repeatable")
@@ -156,6 +179,8 @@ def main(argv=None) -> int:
         settings["action_noise"] = NormalActionNoise(np.zeros(n_act), args.noise * np.ones(n_act))
     model = cls("MlpPolicy", env, seed=args.seed, device="cpu", verbose=args.verbose,
                 tensorboard_log=args.tensorboard, **settings)
+    if args.start_passive:
+        start_passive(model)
     callbacks = []
     if args.eval_freq > 0:
         callbacks.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,

@@ -75,3 +75,22 @@ def test_overrides_become_spec_tables_with_json_values():
                    "vehicle": {"preset": "bus_quarter_car"}}
     with pytest.raises(SystemExit, match="tire_load"):
         parse(["tire_load=30"])
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
+def test_start_passive_makes_the_untrained_policy_command_zero_force(algo):
+    """Asserts `--start-passive` zeroes the output layer: before any update the deterministic action is 0 (the
+    passive car) on every observation, and TD3's target actor agrees."""
+    import gymnasium as gym
+    import stable_baselines3 as sb3
+    import torch
+
+    env = gym.make("vv_mujoco/QuarterCarActive-v0")
+    model = getattr(sb3, algo.upper())("MlpPolicy", env, seed=0, device="cpu")
+    _train_script().start_passive(model)
+    obs = np.stack([env.reset(seed=s)[0] for s in range(3)] + [env.observation_space.sample() for _ in range(3)])
+    action, _ = model.predict(obs, deterministic=True)
+    np.testing.assert_array_equal(action, 0.0)
+    if algo == "td3":
+        with torch.no_grad():
+            assert not model.actor_target(torch.as_tensor(obs)).any()
