@@ -60,20 +60,32 @@ def start_passive(model) -> None:
             layer.bias.zero_()
 
 
+def _assignment(item: str, option: str, form: str) -> tuple[str, object]:
+    """``"KEY=VALUE"`` -> (KEY, VALUE parsed as JSON, or the string itself)."""
+    key, sep, value = item.partition("=")
+    if not sep or not key:
+        raise SystemExit(f"train.py: error: {option} needs {form}, got {item!r}")
+    try:
+        return key, json.loads(value)
+    except json.JSONDecodeError:
+        return key, value
+
+
 def parse_overrides(items) -> dict:
     """``["reward.tire_load=40", "road.classes=[\"C\"]"]`` -> nested spec overrides (values parsed as JSON)."""
     out: dict = {}
     for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or "." not in key:
-            raise SystemExit(f"train.py: error: --override needs TABLE.KEY=VALUE, got {item!r}")
-        try:
-            parsed = json.loads(value)
-        except json.JSONDecodeError:
-            parsed = value
+        key, value = _assignment(item, "--override", "TABLE.KEY=VALUE")
         table, _, name = key.partition(".")
-        out.setdefault(table, {})[name] = parsed
+        if not name:
+            raise SystemExit(f"train.py: error: --override needs TABLE.KEY=VALUE, got {item!r}")
+        out.setdefault(table, {})[name] = value
     return out
+
+
+def parse_hyper(items) -> dict:
+    """``["learning_rate=3e-4", "target_policy_noise=0.05"]`` -> keyword arguments of the SB3 algorithm."""
+    return dict(_assignment(item, "--hyper", "KEY=VALUE") for item in items)
 
 
 def held_out_seeds(count: int) -> list[int]:
@@ -139,6 +151,8 @@ def main(argv=None) -> int:
     parser.add_argument("--sde", action="store_true", help="state-dependent exploration (gSDE; SAC and PPO)")
     parser.add_argument("--override", action="append", default=[], metavar="TABLE.KEY=VALUE",
                         help="override a spec entry (JSON value), e.g. reward.tire_load=40; repeatable")
+    parser.add_argument("--hyper", action="append", default=[], metavar="KEY=VALUE",
+                        help="an SB3 algorithm argument (JSON value), e.g. learning_rate=3e-4; repeatable")
     parser.add_argument("--tensorboard", default=None, help="TensorBoard log folder (off by default)")
     parser.add_argument("--progress", action="store_true", help="show a progress bar (tqdm + rich)")
     parser.add_argument("--verbose", type=int, default=0)
@@ -172,13 +186,18 @@ def main(argv=None) -> int:
     if normalize:
         env = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=args.gamma)
         eval_env = VecNormalize(eval_env, norm_obs=True, norm_reward=False, training=False)
-    settings = _algo_settings(algo, args)
+    settings = {**_algo_settings(algo, args), **parse_hyper(args.hyper)}
     cls = {"sac": SAC, "td3": TD3, "ppo": PPO}[algo]
     if algo == "td3":
         n_act = env.action_space.shape[0]
         settings["action_noise"] = NormalActionNoise(np.zeros(n_act), args.noise * np.ones(n_act))
-    model = cls("MlpPolicy", env, seed=args.seed, device="cpu", verbose=args.verbose,
-                tensorboard_log=args.tensorboard, **settings)
+    try:
+        model = cls("MlpPolicy", env, seed=args.seed, device="cpu", verbose=args.verbose,
+                    tensorboard_log=args.tensorboard, **settings)
+    except TypeError as err:  # an unknown --hyper name
+        print(f"train.py: error: {cls.__name__} rejected the settings {sorted(parse_hyper(args.hyper))}: {err}",
+              file=sys.stderr)
+        return 2
     if args.start_passive:
         start_passive(model)
     callbacks = []

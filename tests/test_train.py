@@ -77,6 +77,17 @@ def test_overrides_become_spec_tables_with_json_values():
         parse(["tire_load=30"])
 
 
+def test_hyper_settings_reach_the_algorithm_and_unknown_names_exit_2(tmp_path, capsys):
+    """Asserts `--hyper KEY=VALUE` parses JSON values into algorithm keyword arguments, and a name the algorithm
+    does not take exits 2 naming it."""
+    train = _train_script()
+    assert train.parse_hyper(["learning_rate=3e-4", "target_policy_noise=0.05"]) == {
+        "learning_rate": 3e-4, "target_policy_noise": 0.05}
+    assert train.main(["vv_mujoco/QuarterCarActive-v0", "--algo", "td3", "--steps", "10", "--compare", "0",
+                       "--hyper", "no_such_setting=1", "--out", str(tmp_path)]) == 2
+    assert "no_such_setting" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
 def test_start_passive_makes_the_untrained_policy_command_zero_force(algo):
     """Asserts `--start-passive` zeroes the output layer: before any update the deterministic action is 0 (the
