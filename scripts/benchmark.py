@@ -42,7 +42,7 @@ def bare_loop(sim: vv.Simulator, nstep: int) -> float:
     """Seconds for a plain Python loop writing the tire controls and calling mj_step ``nstep`` times."""
     m = sim.model
     d = mujoco.MjData(m)
-    ctrl = sim._controls(sim.plant, *sim.road_inputs(sim.plant, sim.road, nstep))
+    ctrl = sim.plant.tire_controls(*sim.road_inputs(sim.plant, sim.road, nstep))
 
     def run():
         mujoco.mj_setState(m, d, sim.plant.initial_state, mujoco.mjtState.mjSTATE_FULLPHYSICS)

@@ -269,6 +269,19 @@ class _Plant:
             data.qpos[q] += h - np.clip(r / slope, -_SETTLE_STEP, _SETTLE_STEP)
         raise SimulationError(f"treads found no contact equilibrium: residual {np.abs(r).max():.3g} m/s^2")
 
+    def tire_controls(self, z: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """Open-loop controls (nstep, nu) for road heights ``z`` [m] and rates ``rate`` [m/s] (nstep, nc).
+
+        Point tire: the tire actuator's ctrl is ``z + (ct/kt) z'``, so its force is ``kt (z - z_w) + ct (z' - z_w')``
+        (wheel coordinate ``z_w``; before the clamp that keeps a tire from pulling).
+        In contact mode the tire control is the damper force, set at each step, so it stays 0 here; every other
+        control (active force, damping command) is 0 as well.
+        """
+        ctrl = np.zeros((z.shape[0], self.model.nu))
+        if self.tire == "point":
+            ctrl[:, self.tire_u] = z + self.rate_gain * rate
+        return ctrl
+
     def road_controls(self, s: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Contact mode: the applied forces (nstep, nv) and mocap positions (nstep, nmocap * 3) that move each road
         surface so that distance ``s`` [m] (nstep, nc) is under its corner, rising at ``rate`` [m/s].
@@ -404,12 +417,6 @@ class Simulator:
         """Road height and rate under each corner at the times ``(k + offset) dt``, each (nstep, nc)."""
         return road.at(plant.layout, self.speed, (np.arange(nstep) + offset) * self.timestep)
 
-    def _controls(self, plant, z, rate) -> np.ndarray:
-        ctrl = np.zeros((z.shape[0], plant.model.nu))
-        if plant.tire == "point":  # in contact mode the tire control is the damper force, set at each step
-            ctrl[:, plant.tire_u] = z + plant.rate_gain * rate
-        return ctrl
-
     def run(self, duration: float, controller=None, *, command=None) -> Trajectory:
         """Simulate ``duration`` seconds from static equilibrium.
 
@@ -444,13 +451,13 @@ class Simulator:
             states, sensors = states[0], sensors[0]
         else:
             states, sensors = self._closed_loop(run, controller, command)
-        return self._trajectory(self.plant, self.road, states, sensors, nstep)
+        return self.trajectory_from(self.plant, self.road, states, sensors, nstep)
 
     def _inputs(self, plant: "_Plant", road: RoadInput, nstep: int) -> dict:
         """Open-loop inputs of a run: road heights and rates, controls, and the start state; in contact mode also
         the road surfaces' applied forces and mocap positions (:meth:`_Plant.road_controls`)."""
         z, rate = self.road_inputs(plant, road, nstep)
-        run = {"z": z, "rate": rate, "ctrl": self._controls(plant, z, rate)}
+        run = {"z": z, "rate": rate, "ctrl": plant.tire_controls(z, rate)}
         if plant.tire == "contact":
             s = distances(plant.layout, self.speed, np.arange(nstep) * self.timestep)
             run["qfrc"], run["mocap"] = plant.road_controls(s, rate)
@@ -516,8 +523,15 @@ class Simulator:
                 raise SimulationError(f"simulation diverged: MuJoCo reported {bad} bad accelerations "
                                       f"(last at t = {d.warning[mujoco.mjtWarning.mjWARN_BADQACC].lastinfo})")
 
-    def _trajectory(self, plant, road, states, sensors, nstep) -> Trajectory:
-        """Align records: sensors of step k describe the state before it, so pair them with that state."""
+    def trajectory_from(self, plant, road, states, sensors, nstep) -> Trajectory:
+        """The :class:`Trajectory` of ``nstep`` rollout records of ``plant`` on ``road`` (states after each step,
+        sensors of each step).
+
+        Sensors of step k describe the state before it, so they are paired with that state.
+
+        Raises:
+            SimulationError: If the record diverged.
+        """
         m = plant.model
         nq, nv = m.nq, m.nv
         z_now = self.road_inputs(plant, road, nstep, offset=0.0)[0]
@@ -587,7 +601,7 @@ class Simulator:
         runs = [self._inputs(p, r, nstep) for p, r in zip(plants, roads)]
         nthread = nthread or os.cpu_count() or 1
         states, sensors = self._rollout(plants, runs, min(nthread, nbatch))
-        return [self._trajectory(p, r, s, y, nstep) for p, r, s, y in zip(plants, roads, states, sensors)]
+        return [self.trajectory_from(p, r, s, y, nstep) for p, r, s, y in zip(plants, roads, states, sensors)]
 
     def _plant_for(self, vehicle, road: RoadInput, cache: dict) -> "_Plant":
         """The compiled plant of a batch element (contact mode: one model per road, with its hfields)."""

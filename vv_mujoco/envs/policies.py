@@ -231,5 +231,5 @@ def run_episode(env, policy, *, seed=None, options=None, steps: int | None = Non
             break
     if "episode_metrics" not in info:
         info = dict(info)
-        info["episode_metrics"] = env.unwrapped._end_metrics(False)
+        info["episode_metrics"] = env.unwrapped.episode_summary()
     return info, frames

@@ -601,7 +601,7 @@ class SuspensionEnv(gym.Env):
         nstep = fs * nctl
         z, rate = sim.road_inputs(p.plant, sim.road, nstep)
         self._z_mid, self._rate_mid = z, rate
-        self._ctrl[0] = sim._controls(p.plant, z, rate)
+        self._ctrl[0] = p.plant.tire_controls(z, rate)
         t_ctl = np.arange(nctl + 1) * self.dt
         if self._state_scale is not None:
             self._z_now = sim.road.at(p.layout, sim.speed, t_ctl)[0] * _SCALE["road"]
@@ -744,7 +744,7 @@ class SuspensionEnv(gym.Env):
         self._return += reward
         if terminated or truncated:
             self._needs_reset = True
-            info["episode_metrics"] = self._end_metrics(diverged)
+            info["episode_metrics"] = self.episode_summary(diverged)
         return obs.copy() if diverged else obs, reward, terminated, truncated, info
 
     def _observe(self, zrow: np.ndarray, state_row: np.ndarray) -> np.ndarray:
@@ -775,8 +775,9 @@ class SuspensionEnv(gym.Env):
         _clip(raw, -self._clip, self._clip, out=out)
         return out
 
-    def _end_metrics(self, diverged: bool) -> dict:
-        """Episode metrics (:func:`vv_mujoco.metrics.ride_metrics`) and the episode's road, at episode end."""
+    def episode_summary(self, diverged: bool = False) -> dict:
+        """The episode so far: its road, steps, bump-stop strikes, return and, unless it diverged, its
+        :func:`vv_mujoco.metrics.ride_metrics` (``info["episode_metrics"]`` at episode end)."""
         out = dict(self._episode_info)
         out.update(steps=self._k, bump_stop_strikes=self._strikes, diverged=bool(diverged), reward=self._return)
         if not self.episode_metrics or diverged:
@@ -800,7 +801,7 @@ class SuspensionEnv(gym.Env):
         if n == 0:
             raise ParameterError("trajectory() needs at least one step after reset()")
         p = self._p
-        return p.sim._trajectory(p.plant, p.sim.road, self._states[0, :n], self._sensors[0, :n], n)
+        return p.sim.trajectory_from(p.plant, p.sim.road, self._states[0, :n], self._sensors[0, :n], n)
 
     def vehicle_state(self) -> VehicleState:
         """A :class:`vv_mujoco.VehicleState` of the current state, as ``Simulator.run`` gives controllers.
