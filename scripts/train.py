@@ -129,6 +129,15 @@ def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> di
     return results
 
 
+def _print_comparison(title: str, c: dict) -> None:
+    print(f"{title:16}{'a_w [m/s2]':>12}{'travel [m]':>12}{'tire load':>12}")
+    for name in ("passive", "learned"):
+        r = c[name]
+        print(f"{name:16}{r['a_w']:12.4f}{r['travel_rms']:12.5f}{r['dynamic_tire_load']:12.4f}")
+    ch = c["change_percent"]
+    print(f"{'change %':16}{ch['a_w']:12.1f}{ch['travel_rms']:12.1f}{ch['dynamic_tire_load']:12.1f}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("env_id", help="a registered id, e.g. vv_mujoco/QuarterCarActive-v0")
@@ -161,12 +170,23 @@ def main(argv=None) -> int:
     import gymnasium as gym
     import torch
     from stable_baselines3 import PPO, SAC, TD3
-    from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+    from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import VecNormalize
 
     import vv_mujoco  # noqa: F401  (registers the environments)
+
+    class SaveNormalization(BaseCallback):
+        """Save the VecNormalize statistics beside ``best_model.zip`` whenever the evaluation finds a new best."""
+
+        def __init__(self, path: Path):
+            super().__init__()
+            self.path = path
+
+        def _on_step(self) -> bool:
+            self.model.get_vec_normalize_env().save(str(self.path))
+            return True
 
     if args.env_id not in gym.registry:
         ids = sorted(i for i in gym.registry if i.startswith("vv_mujoco/"))
@@ -202,9 +222,11 @@ def main(argv=None) -> int:
         start_passive(model)
     callbacks = []
     if args.eval_freq > 0:
+        on_best = SaveNormalization(out / "best_vecnormalize.pkl") if normalize else None
         callbacks.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
                                       eval_freq=max(1, args.eval_freq // n_envs), best_model_save_path=str(out),
-                                      log_path=str(out), deterministic=True, verbose=args.verbose))
+                                      log_path=str(out), deterministic=True, verbose=args.verbose,
+                                      callback_on_new_best=on_best))
     if args.checkpoint_freq > 0:
         callbacks.append(CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs),
                                             save_path=str(out / "checkpoints"), name_prefix="model",
@@ -222,20 +244,20 @@ def main(argv=None) -> int:
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}
-    if args.compare > 0:
-        seeds = held_out_seeds(args.eval_episodes + args.compare)[args.eval_episodes:]
-        record["comparison"] = compare_with_passive(args.env_id, model, norm, seeds, {"overrides": overrides})
     (out / "train.json").write_text(json.dumps(record, indent=2, default=str))
     print(f"trained {algo} on {args.env_id} for {args.steps} steps in {wall:.0f} s "
           f"({args.steps / wall:.0f} steps/s) -> {out / 'model.zip'}")
-    if "comparison" in record:
-        c = record["comparison"]
-        print(f"{'':10}{'a_w [m/s2]':>12}{'travel [m]':>12}{'tire load':>12}")
-        for name in ("passive", "learned"):
-            r = c[name]
-            print(f"{name:10}{r['a_w']:12.4f}{r['travel_rms']:12.5f}{r['dynamic_tire_load']:12.4f}")
-        ch = c["change_percent"]
-        print(f"{'change %':10}{ch['a_w']:12.1f}{ch['travel_rms']:12.1f}{ch['dynamic_tire_load']:12.1f}")
+    if args.compare > 0:
+        from vv_mujoco.envs.policies import load_sb3
+
+        seeds = held_out_seeds(args.eval_episodes + args.compare)[args.eval_episodes:]
+        saved = {"comparison": (model, norm)}
+        if (out / "best_model.zip").is_file():  # chosen on the evaluation roads, compared on the others
+            saved["comparison_best"] = load_sb3(out / "best_model.zip")
+        for key, (policy, stats) in saved.items():
+            record[key] = compare_with_passive(args.env_id, policy, stats, seeds, {"overrides": overrides})
+            _print_comparison(key, record[key])
+        (out / "train.json").write_text(json.dumps(record, indent=2, default=str))
     return 0
 
 

@@ -32,6 +32,7 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
     assert record["algo"] == "sac" and record["settings"]["train_freq"] == 4
     assert record["settings"]["policy_kwargs"]["net_arch"] == {"pi": [64, 64], "qf": [64, 64]}
     assert set(record["comparison"]) == {"passive", "learned", "change_percent"}
+    assert set(record["comparison_best"]) == {"passive", "learned", "change_percent"}  # best_model.zip
     assert (out / "model.zip").is_file() and (out / "evaluations.npz").is_file()
     assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["model_1500_steps.zip", "model_3000_steps.zip"]
     evaluations = np.load(out / "evaluations.npz")
@@ -46,16 +47,21 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
 
 @pytest.mark.slow
 def test_ppo_saves_vecnormalize_statistics_with_the_model(tmp_path):
-    """Asserts PPO trains with VecNormalize, saves its statistics beside the model, and rollout loads both."""
+    """Asserts PPO trains with VecNormalize and saves its statistics beside the final model, the best model and
+    each checkpoint (the statistics of that moment), that `load_sb3` pairs each model with its own, and that
+    rollout loads both."""
     out = tmp_path / "ppo"
-    args = ["vv_mujoco/QuarterCarActive-v0", "--algo", "ppo", "--steps", "4096", "--eval-freq", "0",
-            "--checkpoint-freq", "0", "--compare", "0", "--out", str(out)]
+    args = ["vv_mujoco/QuarterCarActive-v0", "--algo", "ppo", "--steps", "4096", "--eval-freq", "2048",
+            "--eval-episodes", "1", "--checkpoint-freq", "2048", "--compare", "0", "--out", str(out)]
     assert _train_script().main(args) == 0
-    assert (out / "vecnormalize.pkl").is_file()
+    assert (out / "vecnormalize.pkl").is_file() and (out / "best_vecnormalize.pkl").is_file()
     from vv_mujoco.envs.policies import load_sb3
 
     model, norm = load_sb3(out / "model.zip")
     assert norm is not None and norm.obs_rms.mean.shape == (14,)
+    for saved in (out / "best_model.zip", out / "checkpoints" / "model_2048_steps.zip"):
+        _, own = load_sb3(saved)
+        assert own is not None and not np.array_equal(own.obs_rms.mean, norm.obs_rms.mean)
     assert cli.main(["rollout", "vv_mujoco/QuarterCarActive-v0", "--policy", str(out / "model.zip"),
                      "--seconds", "1"]) == 0
 

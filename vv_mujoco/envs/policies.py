@@ -11,6 +11,7 @@ actions.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -145,6 +146,17 @@ def training_overrides(spec: str) -> dict:
     return json.loads(meta.read_text()).get("overrides") or {}
 
 
+def _vecnormalize_files(path: Path) -> list[Path]:
+    """Where the VecNormalize statistics of a saved model may be, most specific first: ``best_model.zip`` ->
+    ``best_vecnormalize.pkl``; a checkpoint ``model_1000_steps.zip`` -> ``model_vecnormalize_1000_steps.pkl``
+    (stable-baselines3's CheckpointCallback); then ``vecnormalize.pkl`` in the same folder."""
+    stem = path.stem
+    checkpoint = re.fullmatch(r"(.+)_(\d+)_steps", stem)
+    own = (f"{checkpoint[1]}_vecnormalize_{checkpoint[2]}_steps.pkl" if checkpoint
+           else stem.removesuffix("_model") + "_vecnormalize.pkl")
+    return [path.parent / own, path.parent / "vecnormalize.pkl"]
+
+
 def load_sb3(path):
     """Load a stable-baselines3 model saved by ``scripts/train.py`` and the VecNormalize statistics beside it.
 
@@ -177,8 +189,7 @@ def load_sb3(path):
     if model is None:
         raise ParameterError(f"{path} is not a SAC, TD3 or PPO model saved by stable-baselines3 ({error})")
     norm = None
-    stats = path.parent / (path.stem.removesuffix("_model") + "_vecnormalize.pkl")
-    for candidate in (stats, path.parent / "vecnormalize.pkl"):
+    for candidate in _vecnormalize_files(path):
         if candidate.is_file():
             import pickle
 
