@@ -30,14 +30,17 @@ ALGOS = ("sac", "td3", "ppo")
 def _algo_settings(algo: str, args) -> dict:
     """Hyperparameters per algorithm: small networks and infrequent updates, fast on 2 CPU cores."""
     critic = [64, 64]
+    std = {} if args.log_std_init is None or algo == "td3" else {"log_std_init": args.log_std_init}
     if algo == "ppo":
-        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, vf=critic)), n_steps=1024, batch_size=256,
+        return dict(policy_kwargs=dict(net_arch=dict(pi=args.net, vf=critic), **std), n_steps=1024, batch_size=256,
                     n_epochs=5, learning_rate=3e-4, gamma=args.gamma, gae_lambda=0.95, ent_coef=0.0, use_sde=args.sde)
     off_policy = dict(policy_kwargs=dict(net_arch=dict(pi=args.net, qf=critic)), batch_size=128, train_freq=4,
                       gradient_steps=2, learning_starts=2000, buffer_size=min(args.steps, 300_000), gamma=args.gamma)
     if algo == "sac":
-        return dict(off_policy, learning_rate=3e-4, tau=0.005, use_sde=args.sde)
+        return dict(off_policy, policy_kwargs=dict(off_policy["policy_kwargs"], **std), learning_rate=3e-4,
+                    tau=0.005, use_sde=args.sde)
     return dict(off_policy, learning_rate=1e-3)
+
 
 def start_passive(model) -> None:
     """Zero the policy's output layer, so training starts from the passive car (action 0 everywhere).
@@ -96,7 +99,8 @@ def held_out_seeds(count: int) -> list[int]:
 
 
 def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> dict:
-    """Mean ride metrics of the learned policy and of the passive car on the same held-out roads."""
+    """Mean ride metrics of the learned policy and of the passive car on the same held-out roads, their change in
+    percent, and on how many of the roads the learned policy is lower (better) in each metric."""
     import gymnasium as gym
 
     from vv_mujoco.envs.policies import make_policy, run_episode
@@ -111,8 +115,9 @@ def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> di
             action, _ = model.predict(x, deterministic=True)
             return env.step(action)
 
+    per_road = {}
     for name, policy in (("passive", make_policy("passive", env)), ("learned", Learned())):
-        rows = []
+        rows = per_road[name] = []
         for seed in seeds:
             info, _ = run_episode(env, policy, seed=seed, options={"road_seed": seed})
             m = info["episode_metrics"]
@@ -124,8 +129,11 @@ def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> di
             rows.append(row)
         results[name] = {key: float(np.mean([r[key] for r in rows])) for key in keys}
     env.close()
+    ride = ("a_w", "travel_rms", "dynamic_tire_load")
     results["change_percent"] = {k: 100.0 * (results["learned"][k] / results["passive"][k] - 1.0)
-                                 for k in ("a_w", "travel_rms", "dynamic_tire_load") if results["passive"][k]}
+                                 for k in ride if results["passive"][k]}
+    results["roads_better"] = {k: sum(l[k] < p[k] for p, l in zip(per_road["passive"], per_road["learned"]))
+                               for k in ride}
     return results
 
 
@@ -134,8 +142,9 @@ def _print_comparison(title: str, c: dict) -> None:
     for name in ("passive", "learned"):
         r = c[name]
         print(f"{name:16}{r['a_w']:12.4f}{r['travel_rms']:12.5f}{r['dynamic_tire_load']:12.4f}")
-    ch = c["change_percent"]
+    ch, better = c["change_percent"], c["roads_better"]
     print(f"{'change %':16}{ch['a_w']:12.1f}{ch['travel_rms']:12.1f}{ch['dynamic_tire_load']:12.1f}")
+    print(f"{'roads better':16}{better['a_w']:12d}{better['travel_rms']:12d}{better['dynamic_tire_load']:12d}")
 
 
 def main(argv=None) -> int:
@@ -157,6 +166,11 @@ def main(argv=None) -> int:
                         help="hidden layers of the policy (none: a linear policy); critics are 64x64")
     parser.add_argument("--start-passive", action="store_true",
                         help="zero the policy's output layer: training starts from the passive car")
+    parser.add_argument("--log-std-init", type=float, default=None,
+                        help="initial log standard deviation of the Gaussian policy (SAC, PPO; SB3's default if unset)")
+    parser.add_argument("--relative-to-passive", action="store_true",
+                        help="train on the reward minus the passive car's on the same road (lower variance, same "
+                             "optimum; evaluations and comparisons use the plain reward)")
     parser.add_argument("--sde", action="store_true", help="state-dependent exploration (gSDE; SAC and PPO)")
     parser.add_argument("--override", action="append", default=[], metavar="TABLE.KEY=VALUE",
                         help="override a spec entry (JSON value), e.g. reward.tire_load=40; repeatable")
@@ -200,7 +214,10 @@ def main(argv=None) -> int:
     normalize = algo == "ppo"
 
     overrides = parse_overrides(args.override)
-    env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs={"overrides": overrides})
+    from vv_mujoco.envs.wrappers import RelativeToPassive
+
+    env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs={"overrides": overrides},
+                       wrapper_class=RelativeToPassive if args.relative_to_passive else None)
     eval_env = make_vec_env(args.env_id, n_envs=1, seed=args.seed + 1,
                             env_kwargs={"road_seeds": held_out_seeds(args.eval_episodes), "overrides": overrides})
     if normalize:
@@ -240,7 +257,7 @@ def main(argv=None) -> int:
         env.save(str(out / "vecnormalize.pkl"))
         norm = env
     record = {"env_id": args.env_id, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed,
-              "n_envs": n_envs,
+              "n_envs": n_envs, "relative_to_passive": args.relative_to_passive,
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}

@@ -213,6 +213,50 @@ def test_comfort_reward_is_the_episode_a_w_of_the_metrics():
     np.testing.assert_allclose(state, expected, rtol=1e-6, atol=1e-6)
 
 
+@pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/QuarterCarSemiActive-v0"])
+def test_relative_to_passive_reward_subtracts_a_separate_passive_episode_on_the_same_road(env_id):
+    """Asserts the wrapped reward plus the reward of a separately run passive episode on the same road (seed,
+    class and speed) is the plain reward at every step, observations and episode metrics are the plain env's,
+    and zero active force earns exactly 0."""
+    from vv_mujoco.envs.wrappers import RelativeToPassive
+
+    plain, wrapped = gym.make(env_id), RelativeToPassive(gym.make(env_id))
+    _, info = wrapped.reset(seed=4)
+    _, ref_info = plain.reset(seed=4)
+    assert info == ref_info
+    passive = _episode_rewards(gym.make(env_id), make_policy("passive", plain), info["road_seed"])
+    wrapped.action_space.seed(4)
+    for k in range(plain.spec.max_episode_steps):
+        action = wrapped.action_space.sample()
+        obs, reward, terminated, truncated, info = wrapped.step(action)
+        ref_obs, ref_reward, *_, ref_info = plain.step(action)
+        assert reward + passive[k] == pytest.approx(ref_reward, rel=1e-12, abs=1e-12)
+        assert info["reward_passive"] == passive[k] and np.array_equal(obs, ref_obs)
+    assert truncated and info["episode_metrics"] == ref_info["episode_metrics"]
+    if wrapped.unwrapped.active:  # zero force is the passive car
+        wrapped.reset(seed=5)
+        assert all(wrapped.step(np.zeros(1, np.float32))[1] == 0.0 for _ in range(200))
+
+
+def test_relative_to_passive_rejects_vehicle_randomization():
+    """Asserts the wrapper refuses a spec whose vehicle changes per episode, naming the field."""
+    from vv_mujoco.envs.wrappers import RelativeToPassive
+
+    env = gym.make("vv_mujoco/QuarterCarActive-v0", overrides={"vehicle": {"randomize": {"ms": 0.1}}})
+    with pytest.raises(vv.ParameterError, match="vehicle.randomize"):
+        RelativeToPassive(env)
+
+
+def _episode_rewards(env, policy, road_seed) -> list:
+    rewards, obs = [], None
+    env.reset(options={"road_seed": road_seed})
+    while True:
+        obs, reward, terminated, truncated, _ = policy.step(env, obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            return rewards
+
+
 def test_semi_active_constant_damping_equals_a_car_with_that_damper():
     """Asserts commanding a constant damping c gives the trajectory of the same car with cs = c (the damper law is
     applied at every physics step), to round-off."""

@@ -31,8 +31,9 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
     record = json.loads((out / "train.json").read_text())
     assert record["algo"] == "sac" and record["settings"]["train_freq"] == 4
     assert record["settings"]["policy_kwargs"]["net_arch"] == {"pi": [64, 64], "qf": [64, 64]}
-    assert set(record["comparison"]) == {"passive", "learned", "change_percent"}
-    assert set(record["comparison_best"]) == {"passive", "learned", "change_percent"}  # best_model.zip
+    keys = {"passive", "learned", "change_percent", "roads_better"}
+    assert set(record["comparison"]) == keys and set(record["comparison_best"]) == keys  # final and best model
+    assert set(record["comparison"]["roads_better"].values()) <= {0, 1}  # of the one comparison road
     assert (out / "model.zip").is_file() and (out / "evaluations.npz").is_file()
     assert sorted(p.name for p in (out / "checkpoints").iterdir()) == ["model_1500_steps.zip", "model_3000_steps.zip"]
     evaluations = np.load(out / "evaluations.npz")
