@@ -5,10 +5,13 @@
 Settings are chosen for a 2-core CPU machine: 64x64 networks, one torch thread, off-policy updates every 4 steps
 (2 gradient steps each), PPO on 4 serial environments with VecNormalize (saved beside the model). Evaluation runs on
 held-out road seeds (>= vv_mujoco.envs.TRAIN_ROAD_SEEDS, never drawn in training); checkpoints are saved every
-``--checkpoint-freq`` steps; TensorBoard only with ``--tensorboard DIR``. At the end the final policy and the passive
-car are compared on ``--compare`` held-out roads (ISO 2631 a_w, r.m.s. travel, dynamic tire load), and everything is
-written to ``OUT/train.json``. Files in OUT: ``model.zip``, ``vecnormalize.pkl`` (PPO), ``best_model.zip``,
-``evaluations.npz``, ``checkpoints/``, ``train.json``.
+``--checkpoint-freq`` steps; TensorBoard only with ``--tensorboard DIR``. ``--relative-to-passive`` trains on the
+reward minus the passive car's on the same road (:class:`vv_mujoco.envs.wrappers.RelativeToPassive`);
+``--start-passive`` zeroes the policy's output layer so that training starts from the passive car. At the end the
+final and the best policy (chosen on the evaluation roads) are compared with the passive car on ``--compare``
+further held-out roads (ISO 2631 a_w, r.m.s. travel, dynamic tire load), and everything is written to
+``OUT/train.json``. Files in OUT: ``model.zip``, ``best_model.zip``, ``vecnormalize.pkl`` and
+``best_vecnormalize.pkl`` (PPO), ``evaluations.npz``, ``checkpoints/``, ``train.json``.
 """
 
 from __future__ import annotations
