@@ -193,6 +193,7 @@ def main(argv=None) -> int:
     from stable_baselines3.common.vec_env import VecNormalize
 
     import vv_mujoco  # noqa: F401  (registers the environments)
+    from vv_mujoco.envs.wrappers import RelativeToPassive
 
     class SaveNormalization(BaseCallback):
         """Save the VecNormalize statistics beside ``best_model.zip`` whenever the evaluation finds a new best."""
@@ -217,8 +218,6 @@ def main(argv=None) -> int:
     normalize = algo == "ppo"
 
     overrides = parse_overrides(args.override)
-    from vv_mujoco.envs.wrappers import RelativeToPassive
-
     env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs={"overrides": overrides},
                        wrapper_class=RelativeToPassive if args.relative_to_passive else None)
     eval_env = make_vec_env(args.env_id, n_envs=1, seed=args.seed + 1,

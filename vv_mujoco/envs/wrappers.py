@@ -18,9 +18,8 @@ class RelativeToPassive(gym.Wrapper):
     does not depend on the policy's actions, so the return differs from the plain one by a policy-independent
     amount and the optimal policy is the same. What cancels is the road's share of the reward, which dominates
     its spread across episodes (the passive quarter car's return on an ISO class C road at 30 m/s is 12 times
-    that on a class B road at 10 m/s):
-    common random numbers, a variance reduction for training. Observations, actions, episode end and
-    ``info["episode_metrics"]`` are the wrapped environment's.
+    that on a class B road at 10 m/s): common random numbers, a variance reduction for training. Observations,
+    actions, episode end and ``info["episode_metrics"]`` are the wrapped environment's.
 
     Raises:
         ParameterError: If the spec randomizes vehicle parameters (``vehicle.randomize``): the twin could not drive
