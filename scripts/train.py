@@ -106,20 +106,12 @@ def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> di
     percent, and on how many of the roads the learned policy is lower (better) in each metric."""
     import gymnasium as gym
 
-    from vv_mujoco.envs.policies import make_policy, run_episode
+    from vv_mujoco.envs.policies import SB3Policy, make_policy, run_episode
 
     keys = ("a_w", "travel_rms", "dynamic_tire_load", "separation_fraction", "bump_stop_strikes", "reward")
     env = gym.make(env_id, **(env_kwargs or {}))
-    results = {}
-
-    class Learned:
-        def step(self, env, obs):
-            x = obs if norm is None else norm.normalize_obs(obs[None])[0]
-            action, _ = model.predict(x, deterministic=True)
-            return env.step(action)
-
-    per_road = {}
-    for name, policy in (("passive", make_policy("passive", env)), ("learned", Learned())):
+    results, per_road = {}, {}
+    for name, policy in (("passive", make_policy("passive", env)), ("learned", SB3Policy(model=model, norm=norm))):
         rows = per_road[name] = []
         for seed in seeds:
             info, _ = run_episode(env, policy, seed=seed, options={"road_seed": seed})

@@ -200,11 +200,16 @@ def load_sb3(path):
 
 
 class SB3Policy:
-    """A saved stable-baselines3 policy, deterministic, with its VecNormalize observation statistics if any."""
+    """A stable-baselines3 policy, deterministic, with its VecNormalize observation statistics if any.
 
-    def __init__(self, path):
-        self.model, self.norm = load_sb3(path)
-        self.name = str(path)
+    ``SB3Policy(path)`` loads a saved model (:func:`load_sb3`); ``SB3Policy(model=..., norm=...)`` wraps one in memory.
+    """
+
+    def __init__(self, path=None, *, model=None, norm=None):
+        if (path is None) == (model is None):
+            raise ParameterError("SB3Policy takes either a saved model's path or a model, not both or neither")
+        self.model, self.norm = load_sb3(path) if path is not None else (model, norm)
+        self.name = str(path) if path is not None else type(model).__name__
 
     def step(self, env, obs):
         x = obs if self.norm is None else self.norm.normalize_obs(obs[None])[0]
