@@ -21,12 +21,12 @@ import json
 import platform
 import resource
 import time
-from pathlib import Path
 
 import mujoco
 import numpy as np
 
 import vv_mujoco as vv
+from vv_mujoco._checks import writable_path
 
 
 def _best_of(fn, repeats=3) -> float:
@@ -182,7 +182,8 @@ def _print_envs(envs) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--batch", type=int, default=32, help="road realizations in the batched rollout")
     parser.add_argument("--out", default="results/benchmark.json")
@@ -190,7 +191,7 @@ def main() -> None:
     parser.add_argument("--envs-only", action="store_true",
                         help="only the environment section (the other sections are kept from --out if it exists)")
     args = parser.parse_args()
-    out = Path(args.out)
+    out = writable_path("--out", args.out)  # before any work
     previous = json.loads(out.read_text()) if out.is_file() else {}
     if args.envs_only:
         results = previous.get("results", [])
@@ -203,7 +204,6 @@ def main() -> None:
               "results": results,
               "envs": envs,
               "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
-    out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(report, indent=2))
     _print_envs(envs)
     for r in results:

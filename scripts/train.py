@@ -18,14 +18,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
-import numpy as np  # noqa: E402
+import numpy as np
 
 ALGOS = ("sac", "td3", "ppo")
 
@@ -143,7 +140,8 @@ def _print_comparison(title: str, c: dict) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("env_id", help="a registered id, e.g. vv_mujoco/QuarterCarActive-v0")
     parser.add_argument("--algo", choices=ALGOS, default="sac")
     parser.add_argument("--steps", type=int, default=100_000, help="environment steps of training")
@@ -172,9 +170,19 @@ def main(argv=None) -> int:
     parser.add_argument("--hyper", action="append", default=[], metavar="KEY=VALUE",
                         help="an SB3 algorithm argument (JSON value), e.g. learning_rate=3e-4; repeatable")
     parser.add_argument("--tensorboard", default=None, help="TensorBoard log folder (off by default)")
-    parser.add_argument("--progress", action="store_true", help="show a progress bar (tqdm + rich)")
-    parser.add_argument("--verbose", type=int, default=0)
+    parser.add_argument("--progress", action=argparse.BooleanOptionalAction, default=True,
+                        help="a progress bar (tqdm + rich) while training; every evaluation prints a line either way")
+    parser.add_argument("--verbose", type=int, default=0, help="stable-baselines3 verbosity of the algorithm")
     args = parser.parse_args(argv)
+    from vv_mujoco import ParameterError
+    from vv_mujoco._checks import writable_path
+
+    out = Path(args.out or f"runs/{args.env_id.split('/')[-1]}_{args.algo}_s{args.seed}")
+    try:
+        writable_path("--out", out / "train.json")
+    except ParameterError as error:
+        print(f"train.py: error: {error}", file=sys.stderr)
+        return 2
 
     import gymnasium as gym
     import torch
@@ -204,8 +212,6 @@ def main(argv=None) -> int:
         return 2
     torch.set_num_threads(max(1, args.threads))
     algo = args.algo
-    out = Path(args.out or f"runs/{args.env_id.split('/')[-1]}_{algo}_s{args.seed}")
-    out.mkdir(parents=True, exist_ok=True)
     n_envs = args.n_envs or (4 if algo == "ppo" else 1)
     normalize = algo == "ppo"
 
@@ -236,7 +242,7 @@ def main(argv=None) -> int:
         on_best = SaveNormalization(out / "best_vecnormalize.pkl") if normalize else None
         callbacks.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes,
                                       eval_freq=max(1, args.eval_freq // n_envs), best_model_save_path=str(out),
-                                      log_path=str(out), deterministic=True, verbose=args.verbose,
+                                      log_path=str(out), deterministic=True, verbose=max(1, args.verbose),
                                       callback_on_new_best=on_best))
     if args.checkpoint_freq > 0:
         callbacks.append(CheckpointCallback(save_freq=max(1, args.checkpoint_freq // n_envs),

@@ -26,17 +26,17 @@ def _free_vibration(car, lift=0.05, duration=3.0):
     return traj.t[1:], x, vs - vu, energy, dt
 
 
-def test_free_vibration_energy_never_increases():
+def test_free_vibration_energy_never_increases(measure):
     """Asserts, with a progressive spring and an asymmetric digressive quadratic damper, that the mechanical energy
     never rises by more than 1e-5 of its start value in a step (the semi-implicit step's bounded energy ripple,
     measured 6e-6) and falls over every 50 ms."""
     _, _, _, energy, dt = _free_vibration(CAR)
-    assert np.diff(energy).max() < 1e-5 * energy[0]
+    measure("free vibration: largest energy rise in a step / E0", np.diff(energy).max() / energy[0], 1e-5)
     window = round(0.05 / dt)
     assert (np.diff(energy[::window]) < 0).all()
 
 
-def test_energy_lost_per_cycle_equals_the_damper_loop_area():
+def test_energy_lost_per_cycle_equals_the_damper_loop_area(measure):
     """Asserts that over each body cycle the mechanical energy lost equals the damper's dissipation
     (closed integral of f dx along the simulated travel) within 1 %."""
     t, x, v, energy, dt = _free_vibration(CAR)
@@ -45,7 +45,8 @@ def test_energy_lost_per_cycle_equals_the_damper_loop_area():
     dissipated = -damper_force(CAR, v) * v * dt
     for a, b in zip(peaks[:-1], peaks[1:]):
         lost = energy[a] - energy[b]
-        assert lost == pytest.approx(dissipated[a + 1:b + 1].sum(), rel=1e-2), (t[a], t[b])
+        measure("energy lost per cycle vs damper dissipation, rel. error",
+                abs(lost / dissipated[a + 1:b + 1].sum() - 1.0), 1e-2, (t[a], t[b]))
 
 
 @pytest.mark.parametrize("frequency", [0.5, 1.5, 8.0])

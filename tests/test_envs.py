@@ -1,7 +1,6 @@
 """Gymnasium environments: the registry from envs/*.toml, API conformance, determinism, exact agreement with the
 Simulator, the LQR cost against its analytic value, episode end, spec validation and rendering."""
 
-import os
 import pickle
 import warnings
 
@@ -43,8 +42,6 @@ def test_gymnasium_and_sb3_check_env_pass_without_warnings(env_id):
         warnings.simplefilter("error")
         check_env(gym.make(env_id).unwrapped)
         sb3_check_env(gym.make(env_id), warn=True)
-        if env_id == "vv_mujoco/HalfCarActive-v0":  # once with rendering (the checker then renders too)
-            check_env(gym.make(env_id, render_mode="rgb_array", width=160, height=120).unwrapped)
 
 
 def test_action_rate_cost_is_the_squared_change_of_the_action():
@@ -168,7 +165,7 @@ def test_skyhook_episode_reproduces_simulator_run_with_zero_order_hold_exactly(e
     assert np.abs(reference.actuator_force).max() > 10.0  # the controller did act
 
 
-def test_lqr_average_cost_matches_the_analytic_lqr_cost():
+def test_lqr_average_cost_matches_the_analytic_lqr_cost(measure):
     """Asserts the LQR policy's mean cost over 60 s episodes on a class B road at 20 m/s (no lift-off) is within
     2 % of LQR.expected_cost (Riccati gain, spectral Lyapunov-equivalent integral over the same ISO band). The
     residual is the 100 Hz zero-order hold and the 1 ms integration (about +1 % here)."""
@@ -188,7 +185,8 @@ def test_lqr_average_cost_matches_the_analytic_lqr_cost():
                   "force": tr.actuator_force[:, 0]}
         costs.append(sum(lqr.term_weights[k] * np.mean(v[keep] ** 2) for k, v in series.items()))
     expected = lqr.expected_cost(vv.RoadPSD.iso8608("B", n_min=0.011, n_max=2.83), 20.0)
-    assert np.mean(costs) == pytest.approx(expected, rel=0.02)
+    measure("LQR mean cost in the env vs LQR.expected_cost, rel. error", abs(np.mean(costs) / expected - 1.0), 0.02,
+            costs)
     assert lqr.expected_cost(vv.RoadPSD.iso8608("B", n_min=0.011, n_max=2.83), 20.0, passive=True) > expected
 
 
@@ -399,8 +397,17 @@ def test_unknown_spec_names_the_shipped_ones():
         load_spec("quarter_car_activ")
 
 
+def test_check_env_passes_with_rendering(offscreen_gl):
+    """Asserts gymnasium's check_env (which then renders too) passes without warnings in rgb_array mode."""
+    from gymnasium.utils.env_checker import check_env
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gym.make("vv_mujoco/HalfCarActive-v0", render_mode="rgb_array", width=160, height=120).unwrapped)
+
+
 @pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0"])
-def test_rgb_frames_are_nonempty_and_change_as_the_car_moves(env_id):
+def test_rgb_frames_are_nonempty_and_change_as_the_car_moves(env_id, offscreen_gl):
     """Asserts render_mode='rgb_array' gives (height, width, 3) uint8 frames with the road drawn, changing as the car
     drives."""
     env = gym.make(env_id, render_mode="rgb_array", width=240, height=180)
@@ -414,7 +421,6 @@ def test_rgb_frames_are_nonempty_and_change_as_the_car_moves(env_id):
     assert frames[0].shape == (180, 240, 3) and frames[0].dtype == np.uint8
     assert all(f.std() > 5 for f in frames)
     assert min(np.abs(a.astype(int) - b.astype(int)).mean() for a, b in zip(frames, frames[1:])) > 0.05
-    assert os.environ["MUJOCO_GL"] in ("egl", "osmesa", "glfw")
 
 
 def test_env_class_rejects_a_bad_render_mode_and_reset_options():

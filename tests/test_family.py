@@ -41,10 +41,10 @@ def vehicle(request):
     return FAMILY[request.param]
 
 
-def test_static_attitude_and_corner_loads_match_statics(vehicle):
+def test_static_attitude_and_corner_loads_match_statics(vehicle, measure):
     """Asserts MuJoCo's static heave, pitch, roll, wheel heights and tire loads within 0.1 % of K^-1 f_g."""
     errors = validate.check_static(vehicle)
-    assert max(errors.values()) < 1e-3, errors
+    measure("static attitude and tire loads, rel. error", max(errors.values()), 1e-3, errors)
 
 
 def test_corner_loads_balance_the_weight(vehicle):
@@ -60,10 +60,10 @@ def test_corner_loads_balance_the_weight(vehicle):
     assert abs(sum(s * c.y for s, c in zip(spring, corners))) < 1e-9 * tire.sum()
 
 
-def test_mujoco_eigenvalues_match_analytic(vehicle):
+def test_mujoco_eigenvalues_match_analytic(vehicle, measure):
     """Asserts every damped eigenvalue of the MuJoCo model within 0.5 % of the analytic twin."""
     result = validate.check_eigenvalues(vehicle)
-    assert result["rel_error"].max() < 5e-3, result["rel_error"]
+    measure("damped eigenvalues, rel. error", result["rel_error"].max(), 5e-3, result["rel_error"])
 
 
 def test_mode_names_match_mode_shapes(vehicle):
@@ -98,7 +98,7 @@ def _frf_errors(result, name):
 
 
 @pytest.mark.parametrize("tracks", ["identical", "opposite"])
-def test_frf_with_wheelbase_delay_matches_analytic(vehicle, tracks, request):
+def test_frf_with_wheelbase_delay_matches_analytic(vehicle, tracks, request, measure):
     """Asserts sine-dwell FRFs within 1 % magnitude and 2 deg phase over 0.5-20 Hz, at 10 m/s with the rear wheels
     delayed by (a1 + a2)/v, for body bounce/pitch/roll acceleration, suspension travel and tire force at each
     corner (within 1 % of the peak as a complex error near transmission zeros)."""
@@ -118,14 +118,14 @@ def test_frf_with_wheelbase_delay_matches_analytic(vehicle, tracks, request):
         if name in _CROSS_COUPLED[tracks]:
             continue
         magnitude, phase, near_zero = _frf_errors(result, name)
-        assert magnitude.max(initial=0.0) < 1e-2, (name, result["mag_error"][name])
-        assert phase.max(initial=0.0) < 2.0, (name, result["phase_error_deg"][name])
-        assert near_zero.max(initial=0.0) < 1e-2, (name, near_zero)
+        measure("FRF with delay, |H| >= 10 % of peak: magnitude rel. error", magnitude.max(initial=0.0), 1e-2, name)
+        measure("FRF with delay, |H| >= 10 % of peak: phase [deg]", phase.max(initial=0.0), 2.0, name)
+        measure("FRF with delay, |H| < 10 % of peak: |error| / peak", near_zero.max(initial=0.0), 1e-2, name)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("tracks", ["identical", 0.6])
-def test_two_track_random_road_rms_matches_the_twin(vehicle, tracks):
+def test_two_track_random_road_rms_matches_the_twin(vehicle, tracks, measure):
     """Asserts RMS responses over 100 s of class B road at 20 m/s with the wheelbase delay, identical or partially
     coherent (rho = 0.6) tracks, within 2 % of the twin: of its response to the same realization, and, for
     identical tracks (no scatter between realizations), of the cross-spectral ensemble result. Class B keeps every
@@ -134,11 +134,11 @@ def test_two_track_random_road_rms_matches_the_twin(vehicle, tracks):
     result = validate.check_random_road(vehicle, road_class="B", tracks=tracks)
     assert result["airborne_fraction"] == 0.0
     for name, error in result["rel_error_realization"].items():
-        assert abs(error) < 2e-2, (name, error)
+        measure("class B RMS vs the twin on the realization, rel. error", abs(error), 2e-2, name)
     if tracks == "identical":
         for name, error in result["rel_error"].items():
             if result["analytic"][name] > 1e-9 * max(result["analytic"].values()):
-                assert abs(error) < 2e-2, (name, error)
+                measure("class B RMS vs the cross-spectral result, rel. error", abs(error), 2e-2, name)
 
 
 def test_cross_spectral_rms_is_the_mean_over_realizations():

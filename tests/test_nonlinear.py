@@ -62,7 +62,7 @@ def _car(name):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("element, road", CASES)
-def test_element_matches_the_independent_reference(element, road):
+def test_element_matches_the_independent_reference(element, road, measure):
     """Asserts body acceleration, suspension travel and tire force within 1 % RMS error and 2 % peak error of
     solve_ivp: every element on a bump that reaches the stops, and the stops, the digressive damper, the commanded
     EH damper, friction, the commanded MR damper and all elements together on a class D road and on a harmonic
@@ -71,8 +71,8 @@ def test_element_matches_the_independent_reference(element, road):
     command = _current if element in COMMANDED else None
     result = validate.check_nonlinear(_car(element), profile, speed, duration, command=command)
     for output, error in result["errors"].items():
-        assert error["rms_error"] < 1e-2, (output, error)
-        assert abs(error["peak_error"]) < 2e-2, (output, error)
+        measure("every element and input: RMS error / RMS of solve_ivp", error["rms_error"], 1e-2, output)
+        measure("every element and input: peak error", abs(error["peak_error"]), 2e-2, output)
 
 
 def test_bump_reaches_both_stops():

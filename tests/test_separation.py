@@ -26,15 +26,16 @@ def test_separation_limit_is_the_static_load_over_the_tire_deflection_frf():
 
 
 @pytest.mark.slow
-def test_simulated_onset_matches_the_analytic_limit():
+def test_simulated_onset_matches_the_analytic_limit(measure):
     """Asserts the smallest amplitude whose steady harmonic response lifts the wheel (0.5 % amplitude grid) lies
     within 2 % of Y_sep(f) at 10 frequencies from 1 to 25 Hz."""
     result = separation_onset(CAR, np.geomspace(1.0, 25.0, 10))
-    assert np.all(np.abs(result["ratio"] - 1.0) <= 2e-2), result["ratio"]
+    measure("simulated onset / Y_sep(f), 1-25 Hz: |ratio - 1|", np.abs(result["ratio"] - 1.0).max(), 2e-2,
+            result["ratio"])
 
 
 @pytest.mark.parametrize("ratio", [1.3, 2.0])
-def test_repeated_harmonic_separation_matches_the_reference(ratio):
+def test_repeated_harmonic_separation_matches_the_reference(ratio, measure):
     """Asserts, at wheel hop and 1.3 and 2 times the separation limit, the airborne time and peak lift over the
     last second within 2 % of solve_ivp (contact loss and landing as events)."""
     f = np.sqrt(CAR.kt / CAR.mu) / (2 * np.pi)
@@ -51,8 +52,8 @@ def test_repeated_harmonic_separation_matches_the_reference(ratio):
     lift = (trajectory.wheel_disp[window, 0] - trajectory.road[window, 0]).max() - deflection
     ref_lift = (reference.output("wheel_disp") - reference.road[:, 0])[window].max() - deflection
     assert ref_air > 0.1
-    assert air == pytest.approx(ref_air, rel=2e-2)
-    assert lift == pytest.approx(ref_lift, rel=2e-2)
+    measure("harmonic road at wheel hop: airborne time, rel. error", abs(air / ref_air - 1.0), 2e-2, ratio)
+    measure("harmonic road at wheel hop: peak lift, rel. error", abs(lift / ref_lift - 1.0), 2e-2, ratio)
 
 
 def test_tire_force_identity_holds_for_any_suspension():
@@ -82,7 +83,7 @@ def test_tire_force_identity_holds_for_any_suspension():
 
 
 @pytest.mark.parametrize("name", ["bicycle", "half", "full"])
-def test_which_wheel_lifts_and_when_matches_the_reference(name):
+def test_which_wheel_lifts_and_when_matches_the_reference(name, measure):
     """Asserts a 10 cm x 0.5 m bump at 15 m/s under the left (or only) track: the same sequence of lift-offs and
     landings per wheel as solve_ivp, each within 0.5 ms, and each wheel's airborne time within 2 %."""
     car = {"bicycle": vv.presets.jazar_bicycle_car(), "half": vv.presets.jazar_half_car(),
@@ -95,14 +96,14 @@ def test_which_wheel_lifts_and_when_matches_the_reference(name):
     assert len(expected) >= 4
     assert [e[1:] for e in simulated] == [e[1:] for e in expected]
     for (t_sim, corner, kind), (t_ref, _, _) in zip(simulated, expected):
-        assert abs(t_sim - t_ref) < 5e-4, (corner, kind, t_sim, t_ref)
+        measure("family: lift-off and landing times vs solve_ivp [s]", abs(t_sim - t_ref), 5e-4, (corner, kind))
     for corner in trajectory.corners:
         times = [t for t, c, _ in expected if c == corner]
         ref_air = sum(b - a for a, b in zip(times[::2], times[1::2]))
         if ref_air:
             column = trajectory.corners.index(corner)
             air = (~trajectory.in_contact[:, column]).sum() * (trajectory.t[1] - trajectory.t[0])
-            assert air == pytest.approx(ref_air, rel=2e-2), corner
+            measure("family: airborne time per wheel, rel. error", abs(air / ref_air - 1.0), 2e-2, corner)
 
 
 def test_separation_and_hysteresis_commands_write_their_plots(tmp_path, capsys):

@@ -17,8 +17,13 @@ Use it as ``import vv_mujoco as vv``:
 
 The analytic modules (params, elements, linear, sdof, roads, metrics, control) never import MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily,
 on first use of :func:`build_model` or :class:`Simulator`. Units are SI; the sign convention is written once in
-:mod:`vv_mujoco.params`.
+:mod:`vv_mujoco.params`. Without a display, importing the package picks a headless OpenGL backend for MuJoCo's
+renderer (EGL, else OSMesa; :mod:`vv_mujoco._gl`), so it should be imported before MuJoCo.
 """
+
+from ._gl import choose_backend as _choose_backend
+
+_choose_backend()  # before anything imports MuJoCo, which reads MUJOCO_GL once
 
 from . import control, elements, metrics, presets, roads, sdof
 from ._checks import ParameterError

@@ -7,8 +7,10 @@ the allowed range and the unit, e.g. ``"ks must be a finite number > 0 N/m, got 
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
-__all__ = ["ParameterError", "finite", "positive", "nonnegative", "in_range", "one_of"]
+__all__ = ["ParameterError", "finite", "positive", "nonnegative", "in_range", "one_of", "writable_path"]
 
 
 class ParameterError(ValueError):
@@ -62,3 +64,18 @@ def one_of(name: str, value, allowed) -> str:
     if value not in allowed:
         raise ParameterError(f"{name} must be one of {sorted(allowed)}, got {value!r}")
     return value
+
+
+def writable_path(name: str, path) -> Path:
+    """Return ``path`` as a Path whose folder exists (created if missing) and can be written; raise before any work
+    is done if it cannot (naming the option ``name`` and the reason)."""
+    target = Path(path)
+    if target.is_dir():
+        raise ParameterError(f"{name} must be a file path, got the folder {str(target)!r}")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ParameterError(f"{name}: cannot create the folder of {str(target)!r}: {error}") from None
+    if not os.access(target.parent, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
+        raise ParameterError(f"{name}: {str(target)!r} is not writable")
+    return target

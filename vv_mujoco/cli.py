@@ -1,7 +1,7 @@
 """Command line: ``vv-mujoco demo``, ``validate``, ``rollout``, ``separation`` and ``hysteresis``.
 
 The CLI is thin: it calls :mod:`vv_mujoco.validate` or the environments of :mod:`vv_mujoco.envs` and prints; errors
-of the package print one line and exit 2.
+of the package print one line and exit 2. Output files are checked (their folders created) before any work is done.
 """
 
 from __future__ import annotations
@@ -13,96 +13,134 @@ import time
 import numpy as np
 
 from . import presets
-from ._checks import ParameterError
+from ._checks import ParameterError, writable_path
 
-_MODELS = {
-    "one_eighth_car": presets.one_eighth_car,
-    "quarter_car": presets.passenger_quarter_car,
-    "mathworks_quarter_car": presets.mathworks_quarter_car,
-}
+PRESETS = tuple(presets.__all__)
+"""The parameter sets of :mod:`vv_mujoco.presets`, by function name (``--model`` choices)."""
+
+_QUARTER_CARS = tuple(name for name in PRESETS if type(getattr(presets, name)()).__name__ in ("QuarterCar",
+                                                                                              "OneEighthCar"))
+_DEMO_BAND = (0.011, 2.83)  # [cycle/m] the ISO 8608 classification band, synthesized by the demo's road
 
 
-def _print_table(title: str, rows) -> bool:
+def _table(title: str) -> None:
     print(f"\n{title}")
-    print(f"  {'check':<46} {'measured':>11} {'bar':>9}  ok")
+    print(f"  {'check':<52} {'measured':>11} {'bar':>9}  ok  {'elapsed':>8}", flush=True)
+
+
+def _row(name: str, value: float, bar: float | None, start: float) -> bool:
+    """Print one row as soon as it is computed; return whether it meets its bar (a row without a bar is reported
+    only)."""
+    passed = bar is None or bool(value <= bar)
+    verdict = "-  " if bar is None else "yes" if passed else "NO "
+    limit = f"{'-':>9}" if bar is None else f"{bar:>9.1e}"
+    elapsed = time.perf_counter() - start
+    print(f"  {name:<52} {value:>11.3e} {limit}  {verdict} {elapsed:7.1f}s", flush=True)
+    return passed
+
+
+def _rows(rows, start: float) -> bool:
     ok = True
     for name, value, bar in rows:
-        passed = value <= bar
-        ok &= passed
-        print(f"  {name:<46} {value:>11.3e} {bar:>9.1e}  {'yes' if passed else 'NO'}")
+        ok &= _row(name, value, bar, start)
     return ok
 
 
 def validate_command(args) -> int:
-    """Print the cross-validation table for each chosen preset; exit 1 if a bar is missed."""
-    from .validate import validation_table
+    """Print the cross-validation rows of each chosen preset as they are computed; exit 1 if a bar is missed."""
+    from .validate import check_road_psd, validation_rows
 
-    from .validate import check_road_psd
-
-    names = list(_MODELS) if args.model == "all" else [args.model]
+    start = time.perf_counter()
+    names = list(PRESETS) if args.model == "all" else [args.model]
+    _table("generated ISO 8608 profiles (20 km, dx 0.1 m, seeds 0-2) vs their PSD")
     roads = [check_road_psd(road_class, seed=seed) for road_class in "ABCDEFGH" for seed in range(3)]
-    road_rows = [("every class A-H: Welch / target in 1/3 octaves", max(r["band_ratio_error"] for r in roads), 0.1),
-                 ("every class A-H: band variance, rel. error", max(abs(r["variance_error"]) for r in roads), 0.05)]
-    ok = _print_table("generated ISO 8608 profiles (20 km, dx 0.1 m, seeds 0-2) vs their PSD", road_rows)
-    for name in names:
-        ok &= _print_table(f"{name} (MuJoCo vs analytic twin and solve_ivp)", validation_table(_MODELS[name]()))
+    ok = _rows([("every class A-H: Welch / target in 1/3 octaves", max(r["band_ratio_error"] for r in roads), 0.1),
+                ("every class A-H: band variance, rel. error", max(abs(r["variance_error"]) for r in roads), 0.05)],
+               start)
+    for i, name in enumerate(names, 1):
+        _table(f"[{i}/{len(names)}] {name} (MuJoCo vs analytic twin and solve_ivp)")
+        ok &= _rows(validation_rows(getattr(presets, name)(), contact=not args.point_only), start)
+    print(f"\n{'every check meets its bar' if ok else 'SOME CHECKS MISS THEIR BAR'} ({time.perf_counter() - start:.0f} s;"
+          " rows with bar '-' are reported without a claim)")
     return 0 if ok else 1
 
 
 def demo_command(args) -> int:
-    """A quarter car over a random ISO class C road: the validation table, the RMS responses and a plot."""
+    """A quarter car over a random ISO class C road: the validation table, the RMS responses and a figure."""
     import vv_mujoco as vv
-    from .validate import check_frf, validation_table
+    from .validate import check_frf, validation_rows
 
+    plot = writable_path("--plot", args.plot)
     start = time.perf_counter()
     car = vv.presets.passenger_quarter_car()
-    ok = _print_table("passenger quarter car: MuJoCo vs analytic twin and solve_ivp (point tire; the contact tire "
-                      "is in vv-mujoco validate)", validation_table(car, contact=False))
-    road = vv.RoadPSD.iso8608("C", n_min=0.011, n_max=2.83)
+    _table("passenger quarter car: MuJoCo vs analytic twin and solve_ivp (point tire; the contact tire is in "
+           "vv-mujoco validate)")
+    ok = _rows(validation_rows(car, contact=False), start)
+    road = vv.RoadPSD.iso8608("C", n_min=_DEMO_BAND[0], n_max=_DEMO_BAND[1])
     profile = road.sample(args.seconds * args.speed, 0.05, args.seed)
     trajectory = vv.Simulator(car, profile, args.speed).run(args.seconds * 0.999)
-    analytic = vv.LinearModel(car).rms(road, args.speed)
-    print(f"\nISO 8608 class C, {args.speed:g} m/s, {args.seconds:g} s (seed {args.seed}): RMS responses")
+    lm = vv.LinearModel(car)
+    analytic = lm.rms(road, args.speed)
+    unbounded = lm.rms(vv.RoadPSD.iso8608("C"), args.speed)
+    print(f"\nISO 8608 class C, {args.speed:g} m/s, {args.seconds:g} s (seed {args.seed}), road band "
+          f"{_DEMO_BAND[0]:g}-{_DEMO_BAND[1]:g} cycle/m: RMS responses")
+    print(f"  {'output':<20} {'MuJoCo':>10} {'analytic':>10} {'(all n)':>10}")
     for name, unit in (("body_accel", "m/s^2"), ("suspension_travel", "m"), ("tire_force", "N")):
         sim = float(np.sqrt(np.mean(trajectory.output(name) ** 2)))
-        print(f"  {name:<20} MuJoCo {sim:10.4g}  analytic {analytic[name]:10.4g} {unit}")
-    freqs = np.geomspace(0.5, 20, 15)
-    frf = check_frf(car, freqs)
-    _plot(args.plot, trajectory, frf)
+        print(f"  {name:<20} {sim:10.4g} {analytic[name]:10.4g} {unbounded[name]:10.4g} {unit}")
+    print("  analytic: LinearModel.rms over the same band as the synthesized profile; (all n): over the whole ISO\n"
+          "  spectrum, which adds the road's power outside the band (most of it short waves, above the wheel hop)")
+    frf = check_frf(car, np.geomspace(0.5, 20, 15))
+    _save(plot, lambda: _demo_figure(lm, trajectory, frf, args))
     print(f"demo took {time.perf_counter() - start:.1f} s")
     return 0 if ok else 1
 
 
-def _plot(path, trajectory, frf) -> None:
-    def draw():
-        import matplotlib.pyplot as plt
+def _demo_figure(lm, trajectory, frf, args):
+    """The demo's figure: the body acceleration of the whole run, and |FRF| of body acceleration, suspension
+    travel and tire force per metre of road, analytic curve (dense) and MuJoCo sine dwells."""
+    import matplotlib.pyplot as plt
 
-        fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 7))
-        window = trajectory.t <= min(10.0, trajectory.t[-1])
-        ax_t.plot(trajectory.t[window], trajectory.body_accel[window], lw=0.8)
-        ax_t.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$]", title="quarter car, ISO 8608 class C road")
-        for name in ("body_accel", "tire_force"):
-            ax_f.loglog(frf["freqs_hz"], np.abs(frf["analytic"][name]), "-", label=f"{name} analytic")
-            ax_f.loglog(frf["freqs_hz"], np.abs(frf["simulated"][name]), "o", ms=4, label=f"{name} MuJoCo sine dwell")
-        ax_f.set(xlabel="frequency [Hz]", ylabel="|response| per m of road", title="frequency response")
-        ax_f.legend(fontsize=8)
-        return ax_f
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    ax_t = axes[0, 0]
+    ax_t.plot(trajectory.t, trajectory.body_accel, lw=0.4)
+    ax_t.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$]",
+             title=f"ISO 8608 class C road at {args.speed:g} m/s, {args.seconds:g} s")
+    dense = np.geomspace(0.3, 30.0, 600)
+    panels = (("body_accel", "|body acceleration / road| [(m/s$^2$)/m]", axes[0, 1]),
+              ("suspension_travel", "|suspension travel / road| [m/m]", axes[1, 0]),
+              ("tire_force", "|dynamic tire force / road| [N/m]", axes[1, 1]))
+    for name, label, ax in panels:
+        ax.loglog(dense, np.abs(lm.frf(dense, name, speed=10.0)), "-", lw=1.2, label="analytic twin")
+        ax.loglog(frf["freqs_hz"], np.abs(frf["simulated"][name]), "o", ms=4, mfc="none",
+                  label="MuJoCo sine dwells")
+        ax.set(xlabel="road frequency [Hz]", ylabel=label)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8, loc="lower center")
+    fig.suptitle("passenger quarter car: MuJoCo against the analytic twin")
+    return ax_t
 
-    _save(path, draw)
+
+def _metric_line(key: str, value) -> str:
+    from .metrics import metric_unit
+
+    units = {"bump_stop_strikes": "steps", "reward": "-", "diverged": ""}
+    unit = units.get(key, metric_unit(key))
+    text = f"{value:.6g}" if isinstance(value, float) else str(value)
+    return f"  {key:<34} {text:>12} {unit}"
 
 
 def rollout_command(args) -> int:
     """Run one episode of a policy in an environment headless: print its metrics, optionally write an mp4."""
     import json
-    import os
 
-    os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
     import vv_mujoco as vv
     from .envs.policies import as_policy, run_episode, training_overrides
 
-    base_kwargs = {"render_mode": "rgb_array"} if args.video else {}
-    if args.video:
-        base_kwargs.update(width=args.width, height=args.height, camera=args.camera)
+    video = writable_path("--video", args.video) if args.video else None
+    report = writable_path("--json", args.json) if args.json else None
+    base_kwargs = {"render_mode": "rgb_array", "width": args.width, "height": args.height,
+                   "camera": args.camera} if video else {}
     trained = training_overrides(args.policy)  # a saved policy runs in the env it was trained in
     probe = vv.make_env(args.env_id, overrides=trained)
     control_hz = probe.unwrapped.config.timing["control_hz"]
@@ -114,7 +152,7 @@ def rollout_command(args) -> int:
     timing = {**trained.get("timing", {}), "episode_seconds": steps / control_hz}
     env = vv.make_env(args.env_id, overrides={**trained, "timing": timing}, **base_kwargs)
     policy = as_policy(args.policy, env)
-    every = max(1, int(round(control_hz / args.fps))) if args.video else 0
+    every = max(1, int(round(control_hz / args.fps))) if video else 0
     bar = None
     try:
         from tqdm import tqdm
@@ -135,19 +173,16 @@ def rollout_command(args) -> int:
           f"road class {metrics['road_class']}, {metrics['speed']:.2f} m/s, road seed {metrics['road_seed']}, "
           f"{wall:.1f} s wall")
     for key, value in metrics.items():
-        if key in ("road_class", "speed", "road_seed", "steps"):
-            continue
-        text = f"{value:.6g}" if isinstance(value, float) else str(value)
-        print(f"  {key:<34} {text}")
-    if args.video:
+        if key not in ("road_class", "speed", "road_seed", "steps"):
+            print(_metric_line(key, value))
+    if video:
         from .render import write_video
 
-        write_video(np.stack(frames), args.video, fps=control_hz / every)
-        print(f"video: {len(frames)} frames at {control_hz / every:g} fps -> {args.video}")
-    if args.json:
-        with open(args.json, "w") as handle:
-            json.dump({"env_id": env.spec.id, "policy": args.policy, "seed": args.seed, **metrics}, handle,
-                      indent=2, default=str)
+        write_video(np.stack(frames), video, fps=control_hz / every)
+        print(f"video: {len(frames)} frames at {control_hz / every:g} fps -> {video}")
+    if report:
+        report.write_text(json.dumps({"env_id": env.spec.id, "policy": args.policy, "seed": args.seed, **metrics},
+                                     indent=2, default=str))
     env.close()
     return 0
 
@@ -156,18 +191,21 @@ def separation_command(args) -> int:
     """Simulate the separation map of a preset and plot it with the analytic limit Y_sep(f)."""
     from .separation import plot_separation_map, separation_map
 
-    car = _MODELS[args.model]()
+    plot = writable_path("--plot", args.plot)
+    car = getattr(presets, args.model)()
     freqs = np.geomspace(args.fmin, args.fmax, args.nf)
     ratios = np.geomspace(args.rmin, args.rmax, args.nr)
     result = separation_map(car, freqs, ratios, relative=True, speed=args.speed)
-    print(f"{args.model}: steady harmonic road, amplitudes {args.rmin:g}-{args.rmax:g} x Y_sep(f)")
-    print(f"  {'f [Hz]':>8} {'Y_sep [mm]':>11} {'onset [mm]':>11} {'airborne at max':>16} {'impact at max':>14}")
+    print(f"{args.model}: steady harmonic road, amplitudes {args.rmin:g}-{args.rmax:g} x Y_sep(f), corner "
+          f"{result.corner or '(the only one)'}; at the largest amplitude: airborne share of the time and peak tire "
+          "force over the static load")
+    print(f"  {'f [Hz]':>8} {'Y_sep [mm]':>11} {'onset [mm]':>11} {'airborne [-]':>13} {'impact [x static]':>18}")
     for i, f in enumerate(freqs):
         hit = np.flatnonzero(result.separated[i])
         onset = f"{1e3 * result.amplitudes[i, hit[0]]:11.3f}" if hit.size else f"{'none':>11}"
-        print(f"  {f:8.3g} {1e3 * result.limit[i]:11.3f} {onset} {result.airborne_fraction[i, -1]:16.3f} "
-              f"{result.impact[i, -1]:14.3f}")
-    _save(args.plot, lambda: plot_separation_map(result))
+        print(f"  {f:8.3g} {1e3 * result.limit[i]:11.3f} {onset} {result.airborne_fraction[i, -1]:13.3f} "
+              f"{result.impact[i, -1]:18.3f}")
+    _save(plot, lambda: plot_separation_map(result))
     return 0
 
 
@@ -176,6 +214,7 @@ def hysteresis_command(args) -> int:
     import vv_mujoco as vv
     from .elements import hysteresis_loop, loop_energy, plot_hysteresis
 
+    plot = writable_path("--plot", args.plot)
     mr = None if args.mr_alpha <= 0 else vv.MRDamper(args.mr_alpha, args.mr_i_max)
     corner = vv.Corner(mu=45.0, ks=20e3, cs=args.cs, kt=200e3, semi_active=mr,
                        damper=vv.Damper(rebound_share=args.rebound_share, knee=args.knee,
@@ -186,8 +225,8 @@ def hysteresis_command(args) -> int:
     for f in args.freqs:
         x, force = hysteresis_loop(corner, args.amplitude, f, current=args.current, points=4001)
         linear = np.pi * args.cs * 2 * np.pi * f * args.amplitude**2
-        print(f"  {f:6.3g} Hz: {loop_energy(x, force):10.4g} J/cycle (linear cs: {linear:.4g} J)")
-    _save(args.plot, lambda: plot_hysteresis(corner, args.amplitude, args.freqs, current=args.current))
+        print(f"  {f:6.3g} Hz: {loop_energy(x, force):10.4g} J/cycle (linear cs: {linear:.4g} J/cycle)")
+    _save(plot, lambda: plot_hysteresis(corner, args.amplitude, args.freqs, current=args.current))
     return 0
 
 
@@ -207,33 +246,42 @@ def _save(path, draw) -> None:
     print(f"plot written to {path}")
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="vv-mujoco", description=__doc__.splitlines()[0])
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``vv-mujoco`` (every subcommand, with its defaults in --help)."""
+    fmt = argparse.ArgumentDefaultsHelpFormatter
+    parser = argparse.ArgumentParser(prog="vv-mujoco", description=__doc__.splitlines()[0], formatter_class=fmt)
     sub = parser.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser("demo", help="quarter car over a random road: validation table and a plot")
+    demo = sub.add_parser("demo", help="quarter car over a random road: validation table and a figure",
+                          formatter_class=fmt)
     demo.add_argument("--seconds", type=float, default=60.0, help="simulated time [s]")
     demo.add_argument("--speed", type=float, default=20.0, help="speed [m/s]")
     demo.add_argument("--seed", type=int, default=0, help="road seed")
     demo.add_argument("--plot", default="vv_demo.png", help="output image path")
     demo.set_defaults(func=demo_command)
-    val = sub.add_parser("validate", help="cross-validate MuJoCo models against their twins")
-    val.add_argument("--model", choices=[*_MODELS, "all"], default="all")
+    val = sub.add_parser("validate", help="cross-validate MuJoCo models against their twins, row by row",
+                         formatter_class=fmt)
+    val.add_argument("--model", choices=[*PRESETS, "all"], default="all", help="a preset of vv_mujoco.presets")
+    val.add_argument("--point-only", action="store_true", help="skip the contact-tire (height field) checks")
     val.set_defaults(func=validate_command)
-    roll = sub.add_parser("rollout", help="run a policy in an environment headless; metrics and an mp4")
+    roll = sub.add_parser("rollout", help="run a policy in an environment headless; metrics and an mp4",
+                          formatter_class=fmt)
     roll.add_argument("env_id", help="a registered id (vv_mujoco/QuarterCarActive-v0), a shipped spec name or a "
                                      "spec file")
     roll.add_argument("--policy", default="passive", help="passive, skyhook, lqr, or PATH.zip (a saved SB3 model)")
-    roll.add_argument("--video", default=None, help="write an mp4 here")
+    roll.add_argument("--video", default=None, help="write an mp4 here (folders are created)")
     roll.add_argument("--seconds", type=float, default=10.0, help="episode length [s]")
     roll.add_argument("--seed", type=int, default=0, help="environment seed (road class, speed, realization)")
     roll.add_argument("--fps", type=float, default=25.0, help="video frame rate [1/s] (a divisor of the control rate)")
     roll.add_argument("--width", type=int, default=480, help="video width [pixels], <= 640")
     roll.add_argument("--height", type=int, default=360, help="video height [pixels], <= 480")
-    roll.add_argument("--camera", default=None, help="camera: chase (default with several corners) or side")
+    roll.add_argument("--camera", default=None, help="camera: chase (default with several corners; follows the "
+                                                     "body) or side (fixed to the road frame)")
     roll.add_argument("--json", default=None, help="also write the metrics to this JSON file")
     roll.set_defaults(func=rollout_command)
-    sep = sub.add_parser("separation", help="tire-road separation map with the analytic limit (book ch. 14)")
-    sep.add_argument("--model", choices=list(_MODELS), default="quarter_car")
+    sep = sub.add_parser("separation", help="tire-road separation map with the analytic limit (book ch. 14)",
+                         formatter_class=fmt)
+    sep.add_argument("--model", choices=list(_QUARTER_CARS), default="passenger_quarter_car",
+                     help="a quarter-car or 1/8-car preset")
     sep.add_argument("--fmin", type=float, default=1.0, help="lowest road frequency [Hz]")
     sep.add_argument("--fmax", type=float, default=25.0, help="highest road frequency [Hz]")
     sep.add_argument("--nf", type=int, default=12, help="number of frequencies (log spaced)")
@@ -243,7 +291,8 @@ def main(argv=None) -> int:
     sep.add_argument("--speed", type=float, default=20.0, help="speed [m/s]")
     sep.add_argument("--plot", default="vv_separation.png", help="output image path")
     sep.set_defaults(func=separation_command)
-    hys = sub.add_parser("hysteresis", help="force-deflection loops of a damper law (book ch. 2.3)")
+    hys = sub.add_parser("hysteresis", help="force-deflection loops of a damper law (book ch. 2.3)",
+                         formatter_class=fmt)
     hys.add_argument("--cs", type=float, default=1500.0, help="mean low-speed damping [N s/m]")
     hys.add_argument("--rebound-share", type=float, default=0.7, help="share of the damping in rebound (0-1)")
     hys.add_argument("--knee", type=float, default=float("inf"), help="knee speed [m/s]")
@@ -257,7 +306,11 @@ def main(argv=None) -> int:
     hys.add_argument("--freqs", type=float, nargs="+", default=[0.5, 1.0, 2.0, 4.0], help="frequencies [Hz]")
     hys.add_argument("--plot", default="vv_hysteresis.png", help="output image path")
     hys.set_defaults(func=hysteresis_command)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except (ParameterError, FileNotFoundError) as error:

@@ -327,10 +327,11 @@ def plot_hysteresis(corner, amplitude: float, frequencies, *, current=0.0, ax=No
     """Plot the damper's force-deflection loops at several frequencies [Hz] (matplotlib, optional dependency)."""
     import matplotlib.pyplot as plt
 
-    ax = ax or plt.figure(figsize=(5, 4)).gca()
+    ax = ax or plt.figure(figsize=(7.5, 4)).gca()
     for f in np.atleast_1d(frequencies):
         x, force = hysteresis_loop(corner, amplitude, float(f), current=current)
         ax.plot(1e3 * x, force, label=f"{f:g} Hz, {loop_energy(x, force):.3g} J/cycle")
     ax.set(xlabel="travel [mm] (+ extension)", ylabel="damper force [N]", title="damper hysteresis loops")
-    ax.legend()
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, title="frequency, energy")
     return ax

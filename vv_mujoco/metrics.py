@@ -36,6 +36,8 @@ import scipy.signal
 from ._checks import ParameterError, nonnegative, one_of, positive
 
 __all__ = [
+    "METRIC_UNITS",
+    "metric_unit",
     "COMFORT_MULTIPLIERS",
     "COMFORT_REACTIONS",
     "HEALTH_MULTIPLIERS",
@@ -854,6 +856,23 @@ def _field(trajectory, name: str, unit: str, shape: tuple) -> np.ndarray:
     if x.shape != shape:
         raise ParameterError(f"trajectory.{name} must have shape {shape} (samples, corners), got {x.shape}")
     return x
+
+
+METRIC_UNITS = {"a_w": "m/s^2", "mtvv": "m/s^2", "vdv": "m/s^1.75", "crest_factor": "-", "travel_rms": "m",
+                "travel_use": "- (peak / limit)", "dynamic_tire_load": "- (r.m.s. / static)",
+                "separation_fraction": "- (time share)", "bump_compression": "strikes", "bump_rebound": "strikes",
+                "actuator_power_net": "W", "actuator_power_positive": "W", "actuator_power_absorbed": "W",
+                "actuator_energy_positive": "J"}
+"""Unit of each key of :func:`ride_metrics` (per-corner keys without their ``_<corner>`` suffix)."""
+
+
+def metric_unit(key: str) -> str:
+    """The unit of a :func:`ride_metrics` key, per-corner suffix and all (``"travel_rms_fl"`` -> ``"m"``); ``""`` for
+    a key that is not a ride metric."""
+    for base in sorted(METRIC_UNITS, key=len, reverse=True):
+        if key == base or key.startswith(base + "_"):
+            return METRIC_UNITS[base]
+    return ""
 
 
 def ride_metrics(trajectory, *, travel_limit=None, compression_limit=None, rebound_limit=None,

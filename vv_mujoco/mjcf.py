@@ -59,7 +59,8 @@ from .elements import MRDamper, stick_slip_law
 from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar
 
 __all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "default_timestep",
-           "DEFAULT_TIMESTEP", "STICK_SLIP_TIMESTEP", "MODEL_FILES",
+           "tire_damping_ratio", "DEFAULT_TIMESTEP", "STICK_SLIP_TIMESTEP", "DAMPED_TIRE_TIMESTEP",
+           "HEAVY_TIRE_DAMPING", "MODEL_FILES",
            "TIRE_MODES", "TREAD_MASS", "TREAD_RATED_LOAD", "TREAD_ACCEL", "ROAD_MASS"]
 
 DEFAULT_TIMESTEP = 2.5e-4
@@ -70,6 +71,15 @@ STICK_SLIP_TIMESTEP = 1e-4
 """Default physics timestep [s] of a vehicle with friction or an MR damper. A stick-slip law's error is first order in
 dt and larger than the linear model's: the commanded MR damper over the bump of ``tests/test_nonlinear.py`` measures
 1.5 % RMS body-acceleration error at 0.25 ms and 0.62 % at 0.1 ms (see :data:`vv_mujoco.elements.STIFF_SLOPE`)."""
+
+DAMPED_TIRE_TIMESTEP = 1.25e-4
+"""Default physics timestep [s] of a vehicle whose tire damping ratio exceeds :data:`HEAVY_TIRE_DAMPING`. The
+implicit integration of the tire damper adds a first-order error that grows with it: at 0.25 ms the passenger
+quarter car's tire-force FRF error over 0.5-20 Hz is 0.53 % with an undamped tire, 1.25 % at a tire damping ratio of
+0.3 and 2.0 % at 0.6; the bus preset (0.59) measures 1.77 % at 0.25 ms and 0.89 % at 0.125 ms."""
+
+HEAVY_TIRE_DAMPING = 0.3
+"""Tire damping ratio ``ct / (2 sqrt(kt mu))`` above which a vehicle runs at :data:`DAMPED_TIRE_TIMESTEP`."""
 
 MODEL_FILES = {
     OneEighthCar: "one_eighth_car.xml",
@@ -101,6 +111,7 @@ _LEAD_IN = 1.0  # [m] level road before the front corners' start, beyond the whe
 _WHEEL_RADIUS = 0.3  # [m] drawing only: the point tire acts at the wheel joint, not at a geometric contact
 _SPRING_CLEARANCE = 0.25  # [m] suspension length left at full static compression, so the tendon never folds
 _NOMINAL_GYRATION = 0.5  # [m] radius of gyration for rotations that are not degrees of freedom (no effect)
+_SIDE_VIEW_HEIGHT = 0.45  # side camera height / unloaded body height: the road and the body both in view
 
 
 def _asset_dirs() -> list[Path]:
@@ -139,11 +150,21 @@ def element(base: str, corner: str) -> str:
     return f"{base}_{corner}" if corner else base
 
 
+def tire_damping_ratio(corner) -> float:
+    """Damping ratio of a corner's tire on its unsprung mass, ``ct / (2 sqrt(kt mu))`` (0 for the 1/8 car)."""
+    return corner.ct / (2.0 * np.sqrt(corner.kt * corner.mu)) if corner.has_wheel else 0.0
+
+
 def default_timestep(vehicle) -> float:
     """The physics timestep [s] a vehicle runs at by default: :data:`STICK_SLIP_TIMESTEP` when a corner has friction
-    or an MR damper, else :data:`DEFAULT_TIMESTEP`."""
-    stick_slip = any(c.has_wheel and stick_slip_law(c) for c in vehicle.layout().corners)
-    return STICK_SLIP_TIMESTEP if stick_slip else DEFAULT_TIMESTEP
+    or an MR damper, :data:`DAMPED_TIRE_TIMESTEP` when a tire's damping ratio (:func:`tire_damping_ratio`) exceeds
+    :data:`HEAVY_TIRE_DAMPING`, else :data:`DEFAULT_TIMESTEP`."""
+    corners = vehicle.layout().corners
+    if any(c.has_wheel and stick_slip_law(c) for c in corners):
+        return STICK_SLIP_TIMESTEP
+    if any(tire_damping_ratio(c) > HEAVY_TIRE_DAMPING for c in corners):
+        return DAMPED_TIRE_TIMESTEP
+    return DEFAULT_TIMESTEP
 
 
 def build_model(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None) -> mujoco.MjModel:
@@ -285,6 +306,8 @@ def _write_body(spec: mujoco.MjSpec, layout: Layout) -> None:
         free_length = _SPRING_CLEARANCE + layout.mass * GRAVITY / min_ks
         top_offset = spec.site(element("susp_top", layout.corners[0].name)).pos[2]
         body.pos = [0.0, 0.0, _WHEEL_RADIUS + free_length - top_offset]
+        side = spec.camera("side")
+        side.pos = [side.pos[0], side.pos[1], _SIDE_VIEW_HEIGHT * body.pos[2]]
 
 
 def _write_corner(spec: mujoco.MjSpec, layout: Layout, c) -> None:

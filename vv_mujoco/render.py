@@ -3,8 +3,16 @@
 Rendering uses a drawing copy of the model in the contact-tire layout (:mod:`vv_mujoco.mjcf`): every track becomes
 an hfield on a road strip under its corners, moved by the distance travelled, whatever tire mode simulated the
 run. :class:`RoadScene` draws one state at a time (the Gymnasium environments use it); :func:`render_frames` draws a
-recorded :class:`~vv_mujoco.sim.Trajectory`. Set ``MUJOCO_GL`` (``egl`` or ``osmesa``) before MuJoCo is first
-imported to render without a display.
+recorded :class:`~vv_mujoco.sim.Trajectory`. The ``side`` camera is fixed to the road frame (body heave, pitch and
+the road's bumps move across it); ``chase`` follows the body.
+
+Without a display, ``import vv_mujoco`` picks a headless OpenGL backend (EGL, else OSMesa) before MuJoCo is imported
+(:func:`vv_mujoco._gl.choose_backend`); when none can make a context, :class:`RoadScene` raises
+:class:`RenderError` naming the packages to install.
+
+Videos: :func:`write_video` writes an mp4 with mediapy, through the system ``ffmpeg`` when there is one and else the
+binary that the ``imageio-ffmpeg`` wheel ships; :func:`read_video` reads one back through ``imageio-ffmpeg``
+(mediapy's reader passes an option, ``-vsync``, that ffmpeg 9 no longer accepts).
 """
 
 from __future__ import annotations
@@ -12,14 +20,16 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import ParameterError, positive
+from ._gl import HEADLESS_PACKAGES, RenderError
 from ._road_input import RoadInput, distances
 from .mjcf import build_model, element
 from .roads import Profile, sampled
 
-__all__ = ["RoadScene", "render_frames", "write_video"]
+__all__ = ["RoadScene", "RenderError", "render_frames", "write_video", "read_video"]
 
 _DRAW_DX = 0.02  # [m] grid on which a callable road is sampled for drawing (drawing only; physics never resamples)
 _LEAD = 5.0  # [m] road drawn before the start
+_NEAR_PLANE = 0.05  # [m] nearest distance drawn
 
 
 def _drawable_tracks(road: RoadInput, reach: float):
@@ -45,8 +55,13 @@ class RoadScene:
     width, height : int
         Image size [pixels] (at most the model's offscreen buffer, 640 x 480).
     camera : str
-        A camera of the model: ``"side"`` (every model) or ``"chase"`` (bicycle, half and full car); both track the
-        body.
+        A camera of the model: ``"side"`` (every model; fixed to the road frame, level with the car) or ``"chase"``
+        (bicycle, half and full car; follows the body).
+
+    Raises
+    ------
+    RenderError
+        If no OpenGL context can be made (no display and no headless backend installed).
     """
 
     def __init__(self, vehicle, road, reach: float, *, timestep: float, width: int = 640, height: int = 480,
@@ -56,16 +71,22 @@ class RoadScene:
         self._mujoco = mujoco
         tracks = _drawable_tracks(RoadInput(road), positive("reach", reach, "m"))
         self.model = build_model(vehicle, timestep=timestep, tire="contact", tracks=tracks)
+        # the near clipping plane scales with the model's extent, which a long road strip makes hundreds of metres
+        self.model.vis.map.znear = min(self.model.vis.map.znear, _NEAR_PLANE / self.model.stat.extent)
         self.data = mujoco.MjData(self.model)
         cameras = [self.model.camera(i).name for i in range(self.model.ncam)]
         if camera not in cameras:
             raise ParameterError(f"camera must be one of {cameras}, got {camera!r}")
         self.camera = camera
+        buffer = (self.model.vis.global_.offwidth, self.model.vis.global_.offheight)
+        if not (0 < width <= buffer[0] and 0 < height <= buffer[1]):
+            raise ParameterError(f"width x height must fit the offscreen buffer {buffer[0]} x {buffer[1]} pixels, "
+                                 f"got {width} x {height}")
+        self.renderer = None
         try:
             self.renderer = mujoco.Renderer(self.model, height=height, width=width)
-        except ValueError as error:
-            raise ParameterError(f"width x height must fit the offscreen buffer 640 x 480, got {width} x {height}"
-                                 ) from error
+        except Exception as error:  # the GL backends raise ImportError, mujoco.FatalError, OpenGL errors
+            raise RenderError(_no_context(error)) from error
         self._corners = vehicle.layout().corner_names
         self._road = [(self.model.body(element("road", c.name)).mocapid[0], c.x, c.y)
                       for c in vehicle.layout().corners]
@@ -156,16 +177,54 @@ def _joint_position(plant, trajectory, name, k) -> float:
     return q_eq + trajectory.wheel_disp[k, trajectory.corners.index(name.removeprefix("wheel").lstrip("_"))]
 
 
+def _no_context(error: Exception) -> str:
+    import os
+
+    backend = os.environ.get("MUJOCO_GL")
+    return (f"offscreen rendering could not create an OpenGL context (MUJOCO_GL={backend!r}: "
+            f"{type(error).__name__}: {error}). Install {HEADLESS_PACKAGES}; MUJOCO_GL must be set before MuJoCo "
+            "is first imported, which `import vv_mujoco` does by itself when no display is set, so import "
+            "vv_mujoco before mujoco or set MUJOCO_GL=egl yourself")
+
+
 def write_video(frames: np.ndarray, path, *, fps: float = 30.0) -> None:
-    """Write frames to an mp4 with mediapy (system ffmpeg, else the one of ``imageio-ffmpeg``)."""
+    """Write frames (n, height, width, 3) uint8 to an mp4 with mediapy at ``fps`` [1/s].
+
+    mediapy runs the system ``ffmpeg`` when there is one on the PATH, else the binary of the ``imageio-ffmpeg``
+    wheel (set with ``mediapy.set_ffmpeg``).
+    """
     try:
+        import imageio_ffmpeg
         import mediapy
     except ImportError as error:
-        raise ParameterError("writing video needs mediapy: pip install 'vv_mujoco[video]'") from error
+        raise ParameterError("writing video needs mediapy and imageio-ffmpeg: pip install 'vv_mujoco[video]'"
+                             ) from error
     import shutil
 
+    fps = positive("fps", fps, "1/s")
     if shutil.which("ffmpeg") is None:
-        import imageio_ffmpeg
-
         mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
-    mediapy.write_video(str(path), frames, fps=positive("fps", fps, "1/s"))
+    mediapy.write_video(str(path), frames, fps=fps)
+
+
+def read_video(path) -> tuple[np.ndarray, float]:
+    """Read a video back: frames (n, height, width, 3) uint8 and the frame rate [1/s], through ``imageio-ffmpeg``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``path`` is not a file.
+    """
+    from pathlib import Path
+
+    try:
+        import imageio_ffmpeg
+    except ImportError as error:
+        raise ParameterError("reading video needs imageio-ffmpeg: pip install 'vv_mujoco[video]'") from error
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"video {str(path)!r} does not exist")
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    width, height = meta["size"]
+    frames = [np.frombuffer(frame, dtype=np.uint8).reshape(height, width, 3) for frame in reader]
+    return np.stack(frames), float(meta["fps"])

@@ -3,9 +3,11 @@
 <mujoco model="half_car">
   <include file="common/defaults.xml"/>
   <worldbody>
+    <!-- Side view fixed to the road frame (the car does not translate): body heave, pitch and the road pass
+         through it. vv_mujoco.build_model sets its height from the body's. -->
+    <camera name="side" mode="fixed" pos="0 -5.5 0.25" xyaxes="1 0 0 0 0 1"/>
     <body name="body" pos="0 0 0.8">
       <joint name="heave" type="slide" axis="0 0 1"/>
-      <camera name="side" mode="track" pos="0 -6 0.3" xyaxes="1 0 0 0 0.1 1"/>
       <camera name="chase" mode="track" pos="-6 -4 1.8" xyaxes="0.55 -0.83 0 0.25 0.17 0.95"/>
       <joint name="roll" type="hinge" axis="1 0 0"/>
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>

@@ -3,9 +3,11 @@
 <mujoco model="one_eighth_car">
   <include file="common/defaults.xml"/>
   <worldbody>
+    <!-- Side view fixed to the road frame (the car does not translate): body heave, pitch and the road pass
+         through it. vv_mujoco.build_model sets its height from the body's. -->
+    <camera name="side" mode="fixed" pos="0 -2.2 0.25" xyaxes="1 0 0 0 0 1"/>
     <body name="body" pos="0 0 0.5">
       <joint name="heave" type="slide" axis="0 0 1"/>
-      <camera name="side" mode="track" pos="0 -3 0.1" xyaxes="1 0 0 0 0.1 1"/>
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
       <geom name="body" type="box" size="0.25 0.25 0.1" material="body"/>
       <site name="cg"/>

@@ -11,7 +11,8 @@
     <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/>
   </visual>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.35 0.35" rgb2="0.45 0.45 0.45" width="256" height="256"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.62 0.76 0.92" rgb2="0.97 0.98 1" width="256" height="1536"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.36 0.33 0.3" rgb2="0.5 0.47 0.43" width="256" height="256"/>
     <material name="road" texture="grid" texrepeat="4 4"/>
     <material name="body" rgba="0.2 0.45 0.75 0.8"/>
     <material name="wheel" rgba="0.12 0.12 0.12 1"/>
@@ -20,7 +21,7 @@
   <default>
     <geom contype="0" conaffinity="0"/>
     <site size="0.02" rgba="0.9 0.2 0.2 1"/>
-    <tendon width="0.02" material="spring"/>
+    <tendon width="0.025" material="spring"/>
     <!-- Active suspension force along the suspension [N]; zero unless commanded. -->
     <default class="active">
       <general gainprm="1" ctrllimited="false"/>
