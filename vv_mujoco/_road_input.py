@@ -110,6 +110,6 @@ class RoadInput:
         v = as_speed(speed)(t)
         z, rate = np.empty_like(s), np.empty_like(s)
         for j, c in enumerate(layout.corners):
-            z[:, j], slope = self.sample(1 if c.y < 0 else 0, s[:, j])
+            z[:, j], slope = self.sample(c.track, s[:, j])
             rate[:, j] = v * slope
         return z, rate

@@ -34,6 +34,7 @@ import scipy.linalg
 
 from ._checks import ParameterError, in_range, nonnegative, one_of, positive
 from .linear import LinearModel, _rho
+from .params import element, split_element
 
 __all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "Groundhook", "Hybrid", "Passive", "Skyhook"]
 
@@ -328,14 +329,6 @@ class Groundhook(Hybrid):
 
 
 # ================================================================================================================ LQR
-def _corner_suffix(name: str, corners) -> tuple[str, str]:
-    """Split an output name into (base, corner) when it ends in ``_<corner>``."""
-    for c in corners:
-        if c and name.endswith("_" + c):
-            return name[: -len(c) - 1], c
-    return name, ""
-
-
 class LQR:
     """Linear-quadratic regulator designed on the analytic twin, with the road as a disturbance.
 
@@ -435,7 +428,7 @@ class LQR:
         Fy = np.array([r[3] for r in rows]).reshape(len(rows), nc)
         W, Wu = np.diag(out_w), np.diag(force_w)
         self._Cy, self._Dy, self._Ey, self._Fy, self._W, self._Wu = Cy, Dy, Ey, Fy, W, Wu
-        self.terms = tuple(outputs) + tuple(f"force_{c}" if c else "force" for c in corners)
+        self.terms = tuple(outputs) + tuple(element("force", c) for c in corners)
         self.term_weights = dict(zip(self.terms, np.concatenate([out_w, force_w]).tolist()))
 
         self.Q = Cy.T @ W @ Cy
@@ -471,8 +464,8 @@ class LQR:
     @staticmethod
     def _expand_weights(weights, lm, corners):
         names = lm.outputs
-        bases = {_corner_suffix(n, corners)[0] for n in names}
-        force_names = {f"force_{c}" if c else "force" for c in corners} | {"force"}
+        bases = {split_element(n, corners)[0] for n in names}
+        force_names = {element("force", c) for c in corners} | {"force"}
         allowed = set(names) | bases | force_names
         checked = {}
         for key, value in weights.items():
@@ -484,12 +477,12 @@ class LQR:
         weights = checked
         outputs, out_w = [], []
         for name in names:
-            base, _ = _corner_suffix(name, corners)
+            base, _ = split_element(name, corners)
             w = weights.get(name, weights.get(base, 0.0))
             if w > 0.0:
                 outputs.append(name)
                 out_w.append(float(w))
-        force_w = [float(weights.get(f"force_{c}" if c else "force", weights.get("force", 0.0))) for c in corners]
+        force_w = [float(weights.get(element("force", c), weights.get("force", 0.0))) for c in corners]
         return outputs, np.array(out_w), np.array(force_w)
 
     @staticmethod
@@ -575,7 +568,7 @@ class LQR:
         return self._spectral(road, speed, tracks, K, Kr)
 
     def _track_of(self) -> np.ndarray:
-        return np.array([1 if c.y < 0 else 0 for c in self.linear.layout.corners])
+        return np.array(self.linear.layout.tracks)
 
     def _lyapunov_valid(self, road, speed, tracks) -> bool:
         one_track = len(set(self._track_of())) == 1 or (not callable(tracks) and np.all(_rho(tracks, 1.0) == 1.0))

@@ -19,7 +19,7 @@ import numpy as np
 import scipy.linalg
 
 from ._checks import ParameterError, one_of, positive
-from .params import GRAVITY, Layout
+from .params import GRAVITY, Layout, element
 
 __all__ = ["LinearModel", "Mode", "StateSpace"]
 
@@ -96,10 +96,6 @@ def _rho(tracks, n) -> np.ndarray:
     return rho
 
 
-def _suffix(base: str, corner: str) -> str:
-    return f"{base}_{corner}" if corner else base
-
-
 class LinearModel:
     """Linear analytic model of a vehicle about its static equilibrium.
 
@@ -131,14 +127,14 @@ class LinearModel:
         loads = self.static_loads()
         for c in self.layout.corners:
             if c.stops is not None:
-                c.stops.check(c.ks, loads[_suffix("spring", c.name)] / c.ks)
+                c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
 
     # ----------------------------------------------------------------------------------------------- assembly
     def _assemble(self) -> None:
         lay = self.layout
         nb = len(lay.dofs)
         wheels = [c for c in lay.corners if c.has_wheel]
-        self.coordinates = tuple(lay.dofs) + tuple(_suffix("wheel", c.name) for c in wheels)
+        self.coordinates = lay.coordinates
         nq = len(self.coordinates)
         nc = len(lay.corners)
         self.M = np.diag([lay.inertia[d] for d in lay.dofs] + [c.mu for c in wheels]).astype(float)
@@ -198,12 +194,12 @@ class LinearModel:
             p = self._point[c.name]
             a, d = self._travel[c.name]
             if c.has_wheel:
-                add(_suffix("wheel_disp", c.name), cq=p)
-                add(_suffix("wheel_accel", c.name), ca=p)
-            add(_suffix("suspension_travel", c.name), cq=a, dr=d * ej)
-            add(_suffix("suspension_rate", c.name), cv=a, dv=d * ej)
-            add(_suffix("tire_deflection", c.name), cq=-p, dr=ej)
-            add(_suffix("tire_force", c.name), cq=-c.kt * p, cv=-c.ct * p, dr=c.kt * ej, dv=c.ct * ej)
+                add(element("wheel_disp", c.name), cq=p)
+                add(element("wheel_accel", c.name), ca=p)
+            add(element("suspension_travel", c.name), cq=a, dr=d * ej)
+            add(element("suspension_rate", c.name), cv=a, dv=d * ej)
+            add(element("tire_deflection", c.name), cq=-p, dr=ej)
+            add(element("tire_force", c.name), cq=-c.kt * p, cv=-c.ct * p, dr=c.kt * ej, dv=c.ct * ej)
         return out
 
     @property
@@ -227,12 +223,12 @@ class LinearModel:
         A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-Minv @ self.K, -Minv @ self.C]])
         rate = self._has_road_rate
         names = self.layout.corner_names
-        inputs = [_suffix("road", c) for c in names]
+        inputs = [element("road", c) for c in names]
         blocks = [self.Kr]
         if rate:
-            inputs += [_suffix("road_rate", c) for c in names]
+            inputs += [element("road_rate", c) for c in names]
             blocks.append(self.Cr)
-        inputs += [_suffix("force", c) for c in names]
+        inputs += [element("force", c) for c in names]
         blocks.append(self.Bu)
         G = np.hstack(blocks)
         B = np.vstack([np.zeros_like(G), Minv @ G])
@@ -269,9 +265,9 @@ class LinearModel:
         q = self.static_state()
         loads = {}
         for c in self.layout.corners:
-            loads[_suffix("tire", c.name)] = -c.kt * self._point[c.name] @ q
+            loads[element("tire", c.name)] = -c.kt * self._point[c.name] @ q
             if c.has_wheel:
-                loads[_suffix("spring", c.name)] = -c.ks * self._travel[c.name][0] @ q
+                loads[element("spring", c.name)] = -c.ks * self._travel[c.name][0] @ q
         return loads
 
     # ----------------------------------------------------------------------------------------- eigen-analysis
@@ -303,7 +299,7 @@ class LinearModel:
         dofs = self.layout.dofs
         if sum(energy[d] for d in dofs) >= 0.5:
             return _BODY_MODE_NAMES[max(dofs, key=energy.get)]
-        wheels = [(c.name, shape[self.coordinates.index(_suffix("wheel", c.name))])
+        wheels = [(c.name, shape[self.coordinates.index(element("wheel", c.name))])
                   for c in self.layout.corners if c.has_wheel]
         lead = max(wheels, key=lambda w: abs(w[1]))[1]
         total = sum(abs(s) ** 2 for _, s in wheels)
@@ -336,7 +332,7 @@ class LinearModel:
 
     def _track_of(self) -> np.ndarray:
         """Road track of each corner: 0 for left and centre corners, 1 for right ones (y < 0)."""
-        return np.array([1 if c.y < 0 else 0 for c in self.layout.corners])
+        return np.array(self.layout.tracks)
 
     def frf(self, freqs_hz, output: str, *, corner: str | None = None, speed: float | None = None,
             tracks: str = "identical") -> np.ndarray:
@@ -387,8 +383,8 @@ class LinearModel:
         if corner is None and len(names) > 1:
             raise ParameterError(f"corner must be one of {list(names)} for a model with several corners")
         corner = names[0] if corner is None else one_of("corner", corner, names)
-        H = self.frf(freqs_hz, _suffix("tire_force", corner), corner=corner)
-        return self.static_loads()[_suffix("tire", corner)] / np.abs(H)
+        H = self.frf(freqs_hz, element("tire_force", corner), corner=corner)
+        return self.static_loads()[element("tire", corner)] / np.abs(H)
 
     def _input_weights(self, freqs_hz, speed, tracks) -> np.ndarray:
         """Road input at each corner per unit track amplitude, shape (nf, ncorner)."""

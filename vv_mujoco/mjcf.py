@@ -56,7 +56,7 @@ import numpy as np
 from ._checks import ParameterError, one_of, positive
 from .linear import LinearModel
 from .elements import MRDamper, stick_slip_law
-from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar
+from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar, element
 
 __all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "default_timestep",
            "DEFAULT_TIMESTEP", "STICK_SLIP_TIMESTEP", "MODEL_FILES",
@@ -132,11 +132,6 @@ def model_path(name: str) -> Path:
             return folder / name
     raise FileNotFoundError(f"MJCF model {name!r} not found in {[str(d) for d in _asset_dirs()]}; "
                             f"available models: {available_models()}")
-
-
-def element(base: str, corner: str) -> str:
-    """The MJCF name of a per-corner element: ``element("tire", "fl") == "tire_fl"``; no suffix for one corner."""
-    return f"{base}_{corner}" if corner else base
 
 
 def default_timestep(vehicle) -> float:
@@ -245,7 +240,7 @@ def _add_contact_tires(spec: mujoco.MjSpec, vehicle, tracks) -> None:
     for c in layout.corners:
         mass = TREAD_MASS * max(1.0, loads[element("tire", c.name)] / TREAD_RATED_LOAD)
         upper = element("wheel", c.name) if c.has_wheel else "heave"
-        index = min(1 if c.y < 0 else 0, len(tracks) - 1)
+        index = min(c.track, len(tracks) - 1)
         x, z = tracks[index]
         tread = spec.worldbody.add_body(name=element("tread", c.name), pos=[c.x, c.y, 0.0])
         tread.add_joint(name=element("tread", c.name), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])

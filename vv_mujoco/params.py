@@ -33,6 +33,8 @@ __all__ = [
     "CornerLayout",
     "RollBar",
     "GRAVITY",
+    "element",
+    "split_element",
     "BumpStops",
     "Damper",
     "SemiActiveDamper",
@@ -41,6 +43,26 @@ __all__ = [
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s^2] used by every model."""
+
+
+def element(base: str, corner: str) -> str:
+    """The name of a per-corner quantity or model element: ``element("tire", "fl") == "tire_fl"``.
+
+    A vehicle with one corner (the 1/8 and quarter cars) names its corner ``""``, which takes no suffix:
+    ``element("tire", "") == "tire"``. Every per-corner name in vv_mujoco is built by this function: linear-model
+    outputs (``suspension_travel_fl``), static loads (``tire_fl``), MJCF elements (``susp_fl``), metric keys.
+    """
+    return f"{base}_{corner}" if corner else base
+
+
+def split_element(name: str, corners) -> tuple[str, str]:
+    """The inverse of :func:`element`: ``(base, corner)`` when ``name`` ends in ``_<corner>`` for one of the corner
+    names ``corners``, else ``(name, "")``; ``split_element("tire_force_fl", ("fl", "fr")) == ("tire_force", "fl")``.
+    """
+    for corner in corners:
+        if corner and name.endswith("_" + corner):
+            return name[: -len(corner) - 1], corner
+    return name, ""
 
 
 def _check_fields(obj, rules: dict) -> None:
@@ -75,6 +97,12 @@ class CornerLayout:
         """Whether the corner has an unsprung mass between the suspension and the tire."""
         return self.mu is not None
 
+    @property
+    def track(self) -> int:
+        """The road track the corner runs on: 1 (right) for a corner right of the centre line (``y < 0``), else 0
+        (left, and the centre corners of the 1/8, quarter and bicycle cars)."""
+        return 1 if self.y < 0 else 0
+
 
 @dataclass(frozen=True)
 class RollBar:
@@ -100,7 +128,19 @@ class Layout:
 
     @property
     def corner_names(self) -> tuple[str, ...]:
+        """The corner names, in layout order (``("",)`` for one corner)."""
         return tuple(c.name for c in self.corners)
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        """Names of the generalized coordinates ``q`` of the twin and the simulator, in order: the body dofs, then
+        ``wheel_<corner>`` for every corner with a wheel (heave [m], pitch and roll [rad], wheel heights [m])."""
+        return tuple(self.dofs) + tuple(element("wheel", c.name) for c in self.corners if c.has_wheel)
+
+    @property
+    def tracks(self) -> tuple[int, ...]:
+        """The road track of every corner (:attr:`CornerLayout.track`), in layout order."""
+        return tuple(c.track for c in self.corners)
 
     @property
     def mass(self) -> float:

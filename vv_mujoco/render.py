@@ -13,7 +13,8 @@ import numpy as np
 
 from ._checks import ParameterError, positive
 from ._road_input import RoadInput, distances
-from .mjcf import build_model, element
+from .mjcf import build_model
+from .params import element
 from .roads import Profile, sampled
 
 __all__ = ["RoadScene", "render_frames", "write_video"]

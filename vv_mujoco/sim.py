@@ -17,9 +17,9 @@ import numpy as np
 
 from ._checks import ParameterError, one_of, positive
 from .elements import STIFF_SLOPE, MRDamper, SemiActiveDamper, stiff_laws
-from .mjcf import MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, build_model, element
+from .mjcf import MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, build_model
 from ._road_input import RoadInput, Speed, distances
-from .params import GRAVITY
+from .params import GRAVITY, element
 
 __all__ = ["Simulator", "Trajectory", "SimulationError", "VehicleState"]
 
@@ -164,7 +164,7 @@ class _Plant:
                                  for c in corners])
         self.wheel_v = np.array([jnt(element("wheel", c.name)).dofadr[0] if c.has_wheel else self.heave_v
                                  for c in corners])
-        coords = list(self.layout.dofs) + [element("wheel", c.name) for c in corners if c.has_wheel]
+        coords = self.layout.coordinates
         self.coord_q = np.array([jnt(name).qposadr[0] for name in coords])  # LinearModel.coordinates order
         self.coord_v = np.array([jnt(name).dofadr[0] for name in coords])
         self.tendon = np.array([m.tendon(element("susp", c.name)).id if c.has_wheel else -1 for c in corners])

@@ -17,7 +17,8 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from .linear import LinearModel
-from .mjcf import DEFAULT_TIMESTEP, element
+from .mjcf import DEFAULT_TIMESTEP
+from .params import element
 from .reference import reference_response
 from .roads import CosineBump, Profile, RoadPSD, Sine, sampled, welch_psd
 from .sim import Simulator
@@ -46,7 +47,7 @@ def check_static(vehicle) -> dict:
 
 
 def _coordinate_keys(lm):
-    return list(lm.layout.dofs) + [element("wheel", c.name) for c in lm.layout.corners if c.has_wheel]
+    return list(lm.layout.coordinates)
 
 
 def _flat(x):

@@ -63,7 +63,7 @@ class ZeroOrderHold:
 def _sprung_share(vehicle) -> np.ndarray:
     """Sprung mass carried by each corner [kg] (static spring loads over g)."""
     from ..linear import LinearModel
-    from ..mjcf import element
+    from ..params import element
     from ..params import GRAVITY
 
     lm = LinearModel(vehicle)

@@ -120,8 +120,8 @@ from .. import roads as _roads
 from .._checks import ParameterError
 from .._road_input import RoadInput, Speed, distances
 from ..metrics import ride_metrics, weighting_sos
-from ..mjcf import build_spec, element
-from ..params import GRAVITY
+from ..mjcf import build_spec
+from ..params import GRAVITY, element
 from ..sim import SimulationError, Simulator, VehicleState
 from ._weighting import ChunkFilter
 from .spec import TRAIN_ROAD_SEEDS, EnvConfig, load_spec
@@ -228,8 +228,7 @@ class _Plant:
         self.state_q = 1 + base.coord_q
         self.state_v = 1 + nq + base.coord_v
         self.q_eq = base.q_eq[base.coord_q]
-        self.coordinates = list(self.layout.dofs) + [element("wheel", c.name) for c in self.layout.corners
-                                                     if c.has_wheel]
+        self.coordinates = list(self.layout.coordinates)
 
 
 def _columns(idx):
@@ -546,7 +545,7 @@ class SuspensionEnv(gym.Env):
         count = max(2, int(math.ceil(reach / dx)))
         rng = np.random.default_rng(road_seed)
         psd = _roads.RoadPSD.iso8608(road_class)
-        two_tracks = len({c.y < 0 for c in self._p.layout.corners}) > 1
+        two_tracks = len({c.track for c in self._p.layout.corners}) > 1
         tracks = None
         if two_tracks:
             tracks = road_cfg["tracks"]
@@ -631,7 +630,7 @@ class SuspensionEnv(gym.Env):
         ahead = self.config.observation["preview_distance"] * np.arange(1, npv + 1) / npv
         out = np.empty((t_ctl.size, self.nc, npv))
         for j, c in enumerate(layout.corners):
-            track = 1 if c.y < 0 else 0
+            track = c.track
             here, _ = sim.road.sample(track, s[:, j])
             there, _ = sim.road.sample(track, s[:, j, None] + ahead[None, :])
             out[:, j, :] = there - here[:, None]
