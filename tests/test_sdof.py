@@ -382,7 +382,7 @@ def test_invalid_inputs_raise_parameter_error_naming_the_field(data):
     offending field's name."""
     function, arguments, field, invalid = data.draw(st.sampled_from(_INVALID), label="case")
     value = data.draw(invalid, label=field)
-    with pytest.raises(ParameterError, match=f"^{field} "):
+    with pytest.raises(ParameterError, match=rf"^{field}(\[[\d, ]+\])? "):
         function(**{**arguments, field: value})
 
 

@@ -32,7 +32,7 @@ import numpy as np
 import scipy.integrate
 import scipy.linalg
 
-from ._checks import ParameterError, in_range, nonnegative, one_of, positive
+from ._checks import ParameterError, array, in_range, nonnegative, one_of, positive
 from .linear import LinearModel, _rho
 from .params import element, split_element
 
@@ -52,18 +52,6 @@ DEFAULT_LQR_WEIGHTS = {
 """Default :class:`LQR` cost weights (keys absent from a vehicle are skipped): body heave acceleration [1],
 pitch and roll accelerations [m^2/rad^2], suspension travel and tire deflection per corner [1/s^4], active force per
 corner [1/kg^2]."""
-
-
-def _array(name: str, value, unit: str, *, low: float = 0.0) -> np.ndarray:
-    """``value`` as a finite float array (scalar or per corner) with every entry >= ``low``."""
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a finite number >= {low:g} {unit} (or one per corner), "
-                             f"got {value!r}") from None
-    if arr.ndim > 1 or isinstance(value, bool) or not np.all(np.isfinite(arr)) or np.any(arr < low):
-        raise ParameterError(f"{name} must be a finite number >= {low:g} {unit} (or one per corner), got {value!r}")
-    return arr
 
 
 def _per_corner(name: str, arr: np.ndarray, nc: int) -> np.ndarray:
@@ -178,7 +166,7 @@ class Hybrid:
     def _setup(self, alpha, gain, gain_name, mode, vehicle, c_min, c_max):
         self.mode = one_of("mode", mode, MODES)
         self.alpha = alpha
-        gain = _array(gain_name, gain, "N s/m")
+        gain = array(gain_name, gain, "N s/m", ndims=(0, 1), low=0.0)
         self._kin = _Kinematics(vehicle) if vehicle is not None else None
         nc = self._kin.nc if self._kin is not None else (gain.size if gain.ndim == 1 else None)
         if nc is not None:
@@ -198,8 +186,8 @@ class Hybrid:
                                      "damper cs per corner that the variable damper replaces)")
             if c_min is None or c_max is None:
                 raise ParameterError(f"c_min and c_max [N s/m] must be given for the semi-active mode {self.mode!r}")
-            self.c_min = _per_corner("c_min", _array("c_min", c_min, "N s/m"), nc)
-            self.c_max = _per_corner("c_max", _array("c_max", c_max, "N s/m"), nc)
+            self.c_min = _per_corner("c_min", array("c_min", c_min, "N s/m", ndims=(0, 1), low=0.0), nc)
+            self.c_max = _per_corner("c_max", array("c_max", c_max, "N s/m", ndims=(0, 1), low=0.0), nc)
             bad = np.flatnonzero(self.c_min > self.c_max)
             if bad.size:
                 j = bad[0]

@@ -33,7 +33,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.signal
 
-from ._checks import ParameterError, nonnegative, one_of, positive
+from ._checks import ParameterError, array, nonnegative, one_of, positive
 
 __all__ = [
     "COMFORT_MULTIPLIERS",
@@ -209,13 +209,7 @@ def weighting_magnitude(freq_hz, name: str = "k") -> np.ndarray:
 
 
 def _frequencies(freq_hz) -> np.ndarray:
-    try:
-        f = np.asarray(freq_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"freq_hz must be an array of finite numbers > 0 Hz, got {freq_hz!r}") from None
-    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0.0):
-        raise ParameterError(f"freq_hz must be a non-empty array of finite numbers > 0 Hz, got {freq_hz!r}")
-    return f
+    return array("freq_hz", freq_hz, "Hz", low=0.0, strict=True, nonempty=True)
 
 
 def _sampling_rate(fs, minimum: float = 0.0) -> float:
@@ -327,31 +321,11 @@ def weighted(signal, fs: float, name: str = "k") -> np.ndarray:
         a_w(t) [m/s^2], same shape. The filter starts at rest, so the first seconds carry its transient (the
         0.4 Hz high-pass of Wk and Wd settles to 1e-4 in about 5 s); discard them with ``skip`` in the metrics.
     """
-    x = _array("signal", signal, "m/s^2", ndims=(1, 2))
+    x = array("signal", signal, "m/s^2", ndims=(1, 2), nonempty=True)
     return scipy.signal.sosfilt(weighting_sos(fs, name), x, axis=0)
 
 
 # --- comfort metrics -------------------------------------------------------------------------------------------------
-
-
-def _array(name: str, value, unit: str, *, ndims=(1,)) -> np.ndarray:
-    """``value`` as a float array with ndim in ``ndims``, at least one sample, all finite; else ParameterError."""
-    dims = " or ".join(f"{n}-D" for n in ndims)
-    try:
-        x = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a non-empty {dims} array of finite values [{unit}], "
-                             f"got {type(value).__name__}") from None
-    if x.ndim not in ndims or x.size == 0:
-        raise ParameterError(f"{name} must be a non-empty {dims} array of finite values [{unit}], "
-                             f"got shape {x.shape}")
-    bad = ~np.isfinite(x)
-    if bad.any():
-        index = tuple(int(i[0]) for i in np.nonzero(np.atleast_1d(bad)))
-        where = index[0] if len(index) == 1 else index
-        raise ParameterError(f"{name} must contain only finite values [{unit}], got {np.atleast_1d(x)[index]} "
-                             f"at index {where}")
-    return x
 
 
 def _start(skip, fs: float, n: int) -> int:
@@ -365,7 +339,7 @@ def _start(skip, fs: float, n: int) -> int:
 
 def _weighted_series(signal, fs, weighting) -> tuple[np.ndarray, float]:
     """The 1-D weighted acceleration a_w(t) and fs; ``weighting=None`` takes ``signal`` as already weighted."""
-    x = _array("signal", signal, "m/s^2")
+    x = array("signal", signal, "m/s^2", ndims=(1,), nonempty=True)
     if weighting is None:
         return x, _sampling_rate(fs)
     rate = _sampling_rate(fs, MIN_FILTER_FS)
@@ -604,7 +578,7 @@ def comfort_class(value: float) -> str:
 
 
 def _per_corner(name: str, value, unit: str) -> np.ndarray:
-    return _array(name, value, unit, ndims=(1, 2))
+    return array(name, value, unit, ndims=(1, 2), nonempty=True)
 
 
 def _result(values: np.ndarray, like: np.ndarray):
@@ -616,7 +590,7 @@ def _limits(name: str, value, like: np.ndarray) -> np.ndarray | float:
     """A positive limit [m]: a scalar, or one per column of ``like``."""
     if np.ndim(value) == 0:
         return positive(name, value, "m")
-    x = _array(name, value, "m")
+    x = array(name, value, "m", ndims=(1,), nonempty=True)
     columns = like.shape[1] if like.ndim == 2 else 1
     if x.shape != (columns,) or np.any(x <= 0.0):
         raise ParameterError(f"{name} must be a number > 0 m or one per corner (shape ({columns},)), got {value!r}")
@@ -715,7 +689,7 @@ def dynamic_tire_load(tire_force, static_tire_force):
         sqrt(mean((F - F_static)^2)) / F_static [dimensionless]; 1 means the r.m.s. swing equals the static load.
     """
     force = _per_corner("tire_force", tire_force, "N")
-    static = np.atleast_1d(_array("static_tire_force", static_tire_force, "N", ndims=(0, 1)))
+    static = np.atleast_1d(array("static_tire_force", static_tire_force, "N", ndims=(0, 1), nonempty=True))
     columns = force.shape[1] if force.ndim == 2 else 1
     if static.shape != (columns,) or np.any(static <= 0.0):
         raise ParameterError(f"static_tire_force must be > 0 N with one value per corner (shape ({columns},)), "
@@ -850,7 +824,10 @@ def _suffixes(corners, nc: int) -> list[str]:
 def _field(trajectory, name: str, unit: str, shape: tuple) -> np.ndarray:
     """A per-corner trajectory field of the given shape, finite (``in_contact`` is only shape-checked)."""
     value = getattr(trajectory, name)
-    x = np.asarray(value) if name == "in_contact" else _array(f"trajectory.{name}", value, unit, ndims=(1, 2))
+    if name == "in_contact":
+        x = np.asarray(value)
+    else:
+        x = array(f"trajectory.{name}", value, unit, ndims=(1, 2), nonempty=True)
     if x.shape != shape:
         raise ParameterError(f"trajectory.{name} must have shape {shape} (samples, corners), got {x.shape}")
     return x
@@ -887,11 +864,11 @@ def ride_metrics(trajectory, *, travel_limit=None, compression_limit=None, rebou
         ``actuator_energy_positive`` [J]. Limit-dependent keys appear only when the limit is given; the crest
         factor is NaN for an identically zero acceleration.
     """
-    time = _array("trajectory.t", trajectory.t, "s")
+    time = array("trajectory.t", trajectory.t, "s", ndims=(1,), nonempty=True)
     fs = _trajectory_rate(time)
     nt = time.size
     accel = _field(trajectory, "body_accel", "m/s^2", (nt,))
-    travel = _array("trajectory.suspension_travel", trajectory.suspension_travel, "m", ndims=(2,))
+    travel = array("trajectory.suspension_travel", trajectory.suspension_travel, "m", ndims=(2,), nonempty=True)
     if travel.shape[0] != nt:
         raise ParameterError(f"trajectory.suspension_travel must have {nt} rows (one per time), got {travel.shape}")
     shape = travel.shape

@@ -35,7 +35,7 @@ import numpy as np
 import scipy.signal
 import scipy.special
 
-from vv_mujoco._checks import ParameterError, finite, in_range, one_of, positive
+from vv_mujoco._checks import ParameterError, array, finite, in_range, integer, one_of, positive
 
 __all__ = [
     "ISO8608_BAND",
@@ -96,41 +96,16 @@ def _output(x, y: np.ndarray):
     return float(y) if np.ndim(x) == 0 else y
 
 
-def _query(name: str, x) -> np.ndarray:
-    """Return query points ``x`` [m] as a float array; raise ParameterError naming the first non-finite one."""
-    try:
-        xq = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be an array of finite numbers m, got {x!r}") from None
-    bad = np.flatnonzero(~np.isfinite(xq))
-    if bad.size:
-        finite(f"{name}[{bad[0]}]", float(xq.flat[bad[0]]), "m")
-    return xq
+def _query(name: str, x, unit: str = "m") -> np.ndarray:
+    """Return query points ``x`` as a float array; raise ParameterError naming the first non-finite one."""
+    return array(name, x, unit)
 
 
-def _array(name: str, value, unit: str) -> np.ndarray:
-    """Return ``value`` as a read-only 1-D float array of finite numbers; raise ParameterError naming ``name``."""
-    if np.iscomplexobj(value):
-        raise ParameterError(f"{name} must be a 1-D array of real numbers {unit}, got a complex array")
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a 1-D array of finite numbers {unit}, got {value!r}") from None
-    if arr.ndim != 1:
-        raise ParameterError(f"{name} must be a 1-D array {unit}, got shape {arr.shape}")
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        finite(f"{name}[{bad[0]}]", float(arr[bad[0]]), unit)
+def _frozen(name: str, value, unit: str) -> np.ndarray:
+    """Return ``value`` as a read-only copy, a 1-D float array of finite numbers; raise ParameterError naming it."""
+    arr = array(name, value, unit, ndims=(1,)).copy()
     arr.setflags(write=False)
     return arr
-
-
-def _integer(name: str, value, low: int, high: float) -> int:
-    """Return ``value`` as an int; raise ParameterError unless it is an integer in [low, high]."""
-    x = in_range(name, value, low, high, "samples")
-    if x != int(x):
-        raise ParameterError(f"{name} must be an integer in [{low}, {high}] samples, got {value!r}")
-    return int(x)
 
 
 def _rng(seed) -> np.random.Generator:
@@ -214,7 +189,7 @@ def coherence_model(n, *, track_width: float = 1.5, w: float = 2.0):
     """
     bw = positive("track_width", track_width, "m")
     nu = positive("w", w, "(dimensionless)") / 2.0
-    x = 2.0 * np.pi * np.abs(_query("n", n)) * bw
+    x = 2.0 * np.pi * np.abs(_query("n", n, "cycle/m")) * bw
     with np.errstate(invalid="ignore"):  # 0 * inf at x = 0, replaced by the limit 1
         rho = 2.0 ** (1.0 - nu) / scipy.special.gamma(nu) * x**nu * scipy.special.kv(nu, x)
     return _output(n, np.where(x > 0.0, rho, 1.0))
@@ -298,7 +273,7 @@ class RoadPSD:
 
         Zero for ``n <= 0`` and outside ``[n_min, n_max]`` where those are set.
         """
-        nq = _query("n", n)
+        nq = _query("n", n, "cycle/m")
         inside = nq > 0.0
         if self.n_min is not None:
             inside &= nq >= self.n_min
@@ -321,7 +296,7 @@ class RoadPSD:
             Vehicle speed v [m/s]; > 0.
         """
         v = positive("speed", speed, "m/s")
-        return _output(freq_hz, np.asarray(self.psd(_query("freq_hz", freq_hz) / v)) / v)
+        return _output(freq_hz, np.asarray(self.psd(_query("freq_hz", freq_hz, "Hz") / v)) / v)
 
     def variance(self) -> float:
         """Height variance over the band, ``sigma^2 = integral of Gd(n) dn from n_min to n_max`` [m^2].
@@ -505,7 +480,7 @@ class Profile:
     z_right: np.ndarray | None = None
 
     def __post_init__(self):
-        x = _array("x", self.x, "m")
+        x = _frozen("x", self.x, "m")
         if x.size < 2:
             raise ParameterError(f"x must have at least 2 points m, got {x.size}")
         steps = np.diff(x)
@@ -520,7 +495,7 @@ class Profile:
     @staticmethod
     def _track(name: str, value, size: int) -> np.ndarray:
         """Validate one height track against the number of positions."""
-        arr = _array(name, value, "m")
+        arr = _frozen(name, value, "m")
         if arr.size != size:
             raise ParameterError(f"{name} must have the same length as x ({size} points), got {arr.size}")
         return arr
@@ -1162,7 +1137,7 @@ def welch_psd(profile: Profile, *, nperseg: int | None = None) -> tuple[np.ndarr
     if nperseg is None:
         nperseg = min(count, max(256, count // 8))
     else:
-        nperseg = _integer("nperseg", nperseg, 8, count)
+        nperseg = integer("nperseg", nperseg, 8, count, "samples")
     return scipy.signal.welch(profile.z, fs=1.0 / dx, nperseg=nperseg)
 
 

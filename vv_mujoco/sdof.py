@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from ._checks import ParameterError, finite, in_range, nonnegative, one_of, positive
+from ._checks import ParameterError, array, finite, in_range, nonnegative, one_of, positive
 
 __all__ = [
     "DAMPING_CLASSES",
@@ -54,20 +54,6 @@ TRANSMISSIBILITY_KINDS = ("forced", "base", "base_relative", "base_accel", "ecce
 """The excitation kinds accepted by :func:`transmissibility`."""
 
 _DIMENSIONLESS = "(dimensionless)"
-
-
-def _finite_array(name: str, values, unit: str, *, low: float = -math.inf) -> np.ndarray:
-    """Return ``values`` as a float array; raise unless every element is a finite real number >= ``low``."""
-    rule = "" if low == -math.inf else f">= {low:g}"
-    message = f"{name} must be finite real numbers {rule} {unit}".replace("  ", " ")
-    raw = np.asarray(values)
-    if raw.dtype.kind not in "iuf":
-        raise ParameterError(f"{message}, got {values!r}")
-    array = raw.astype(float)
-    bad = ~np.isfinite(array) | (array < low)
-    if bad.any():
-        raise ParameterError(f"{message}, got {float(array[bad].flat[0])!r}")
-    return array
 
 
 def damping_class(zeta: float) -> str:
@@ -178,7 +164,7 @@ def free_response(t, zeta: float, wn: float, x0: float, v0: float) -> np.ndarray
     ----------
     Jazar & Marzbani (2024), eqs. 6.12-6.27 and 6.47.
     """
-    t = _finite_array("t", t, "s", low=0.0)
+    t = array("t", t, "s", low=0.0)
     zeta = finite("zeta", zeta, _DIMENSIONLESS)
     wn = positive("wn", wn, "rad/s")
     x0 = finite("x0", x0, "m")
@@ -218,7 +204,7 @@ def step_response(t, zeta: float, wn: float) -> np.ndarray:
     ----------
     Jazar & Marzbani (2024), eqs. 6.562-6.570.
     """
-    t = _finite_array("t", t, "s")
+    t = array("t", t, "s")
     zeta = finite("zeta", zeta, _DIMENSIONLESS)
     wn = positive("wn", wn, "rad/s")
     return 1.0 - _free(np.maximum(t, 0.0), zeta, wn, 1.0, 0.0)
@@ -357,7 +343,7 @@ def transmissibility(r, zeta: float, kind: str, *, mass_ratio: float | None = No
     from Jazar & Marzbani (2024), eqs. 5.181 and 5.184-5.191.
     """
     kind = one_of("kind", kind, TRANSMISSIBILITY_KINDS)
-    r = _finite_array("r", r, _DIMENSIONLESS, low=0.0)
+    r = array("r", r, _DIMENSIONLESS, low=0.0)
     zeta = nonnegative("zeta", zeta, _DIMENSIONLESS)
     ratio = _mass_ratio(kind, mass_ratio)
     damping = 2j * zeta * r
