@@ -184,9 +184,11 @@ def test_full_car_lqr_is_stabilizing_with_the_optimal_warp_feedforward():
     nx, nc, alpha = lqr.A.shape[0], lqr.nc, 1e-6
     AX = scipy.linalg.block_diag(lqr.A - alpha * np.eye(nx), -alpha * np.eye(nc))
     BX = np.vstack([lqr.B, np.zeros((nc, nc))])
-    CX = np.hstack([lqr._Cy, lqr._Ey])
-    PX = scipy.linalg.solve_continuous_are(AX, BX, CX.T @ lqr._W @ CX, lqr.R, s=CX.T @ lqr._W @ lqr._Dy)
-    KX = np.linalg.solve(lqr.R, BX.T @ PX + (CX.T @ lqr._W @ lqr._Dy).T)
+    design = lqr.design  # outputs y = C xi + D_u u + D_r r of the weighted terms
+    W = np.diag([lqr.term_weights[n] for n in design.outputs])
+    CX = np.hstack([design.C, design.Dr])
+    PX = scipy.linalg.solve_continuous_are(AX, BX, CX.T @ W @ CX, lqr.R, s=CX.T @ W @ design.Du)
+    KX = np.linalg.solve(lqr.R, BX.T @ PX + (CX.T @ W @ design.Du).T)
     np.testing.assert_allclose(KX[:, nx:], lqr.road_gain, atol=1e-4 * np.abs(lqr.road_gain).max())
     np.testing.assert_allclose(KX[:, :nx], lqr.gain, atol=1e-4 * np.abs(lqr.gain).max())
     for tracks in ("identical", 0.5):

@@ -33,7 +33,8 @@ import scipy.integrate
 import scipy.linalg
 
 from ._checks import ParameterError, array, in_range, nonnegative, one_of, positive
-from .linear import LinearModel, _rho
+from . import response
+from .linear import LinearModel
 from .params import element, split_element
 
 __all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "Groundhook", "Hybrid", "Passive", "Skyhook"]
@@ -402,20 +403,12 @@ class LQR:
         self.weights = dict(DEFAULT_LQR_WEIGHTS if weights is None else weights)
         outputs, out_w, force_w = self._expand_weights(self.weights, lm, corners)
 
-        Minv = np.linalg.inv(lm.M)
-        G = np.linalg.solve(lm.K, lm.Kr)
-        self.static_shape = G
-        self.A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-Minv @ lm.K, -Minv @ lm.C]])
-        self.B = np.vstack([np.zeros((nq, nc)), Minv @ lm.Bu])
-        self.Bw = np.vstack([-G, Minv @ lm.Cr])
-        ss = lm.state_space()
-        rows = [self._output_rows(ss, G, name, nq, nc) for name in outputs]
-        Cy = np.array([r[0] for r in rows]).reshape(len(rows), 2 * nq)
-        Dy = np.array([r[1] for r in rows]).reshape(len(rows), nc)
-        Ey = np.array([r[2] for r in rows]).reshape(len(rows), nc)
-        Fy = np.array([r[3] for r in rows]).reshape(len(rows), nc)
+        design = lm.road_system(outputs)
+        self.design = design
+        self.static_shape = lm.static_shape()
+        self.A, self.B, self.Bw = design.A, design.Bu, design.Bv
+        Cy, Dy, Ey = design.C, design.Du, design.Dr
         W, Wu = np.diag(out_w), np.diag(force_w)
-        self._Cy, self._Dy, self._Ey, self._Fy, self._W, self._Wu = Cy, Dy, Ey, Fy, W, Wu
         self.terms = tuple(outputs) + tuple(element("force", c) for c in corners)
         self.term_weights = dict(zip(self.terms, np.concatenate([out_w, force_w]).tolist()))
 
@@ -443,11 +436,9 @@ class LQR:
         else:
             self.road_gain = np.zeros((nc, nc))
         self.states = tuple(f"rel_{c}" for c in lm.coordinates) + tuple(f"{c}_rate" for c in lm.coordinates)
-        # the law on the measured state: u = -Kq q - Kv qdot + Kroad r
-        self._Kq = np.ascontiguousarray(self.gain[:, :nq])
-        self._Kv = np.ascontiguousarray(self.gain[:, nq:])
-        self._Kroad = self._Kq @ G - self.road_gain
-        self._law = np.ascontiguousarray(np.hstack([-self._Kq, -self._Kv, self._Kroad]))
+        # the law on the measured state: u = -Kq q - Kv qdot + (Kq G - K_r) r
+        Kq, Kv = self.gain[:, :nq], self.gain[:, nq:]
+        self._law = np.ascontiguousarray(np.hstack([-Kq, -Kv, Kq @ self.static_shape - self.road_gain]))
 
     @staticmethod
     def _expand_weights(weights, lm, corners):
@@ -472,19 +463,6 @@ class LQR:
                 out_w.append(float(w))
         force_w = [float(weights.get(element("force", c), weights.get("force", 0.0))) for c in corners]
         return outputs, np.array(out_w), np.array(force_w)
-
-    @staticmethod
-    def _output_rows(ss, G, name, nq, nc):
-        """``(C_y, D_y, E_y, F_y)`` of output ``name`` on ``xi``, ``u``, ``r`` and ``r'`` (from the state space)."""
-        i = ss.outputs.index(name)
-        c, d = ss.C[i], ss.D[i]
-        cq, cv = c[:nq], c[nq:]
-        dr, du = d[:nc], d[-nc:]
-        dv = d[nc:2 * nc] if d.size == 3 * nc else np.zeros(nc)
-        ey = cq @ G + dr
-        scale = np.abs(np.concatenate([cq, cv])).max() + 1e-300
-        ey = np.where(np.abs(ey) > 1e-12 * scale, ey, 0.0)
-        return np.concatenate([cq, cv]), du, ey, dv
 
     # --------------------------------------------------------------------------------------------------- control
     def design_state(self, state) -> np.ndarray:
@@ -545,98 +523,10 @@ class LQR:
         Same arguments as :meth:`expected_cost`, which is ``sum(term_weights[n] * E[y_n^2])``.
         """
         speed = positive("speed", speed, "m/s")
-        method = one_of("method", method, {"auto", "lyapunov", "spectral"})
-        valid = self._lyapunov_valid(road, speed, tracks)
-        if method == "lyapunov" and not valid:
-            raise ParameterError("method 'lyapunov' needs w = 2, no band limit and one undelayed road input")
         K = np.zeros_like(self.gain) if passive else self.gain
         Kr = np.zeros_like(self.road_gain) if passive else self.road_gain
-        if method == "lyapunov" or (method == "auto" and valid):
-            return self._lyapunov(road, speed, K, Kr)
-        return self._spectral(road, speed, tracks, K, Kr)
-
-    def _track_of(self) -> np.ndarray:
-        return np.array(self.linear.layout.tracks)
-
-    def _lyapunov_valid(self, road, speed, tracks) -> bool:
-        one_track = len(set(self._track_of())) == 1 or (not callable(tracks) and np.all(_rho(tracks, 1.0) == 1.0))
-        undelayed = np.ptp(self.linear.delays(speed)) == 0
-        return road.w == 2.0 and road.n_min is None and road.n_max is None and bool(one_track) and undelayed
-
-    def _unbounded(self, name):
-        return ParameterError(f"the variance of {name} is unbounded for a road without band limits; give the "
-                              "RoadPSD n_min and n_max")
-
-    def _lyapunov(self, road, speed, K, Kr) -> dict:
-        ones = np.ones(self.nc)
-        Cu = self._Cy - self._Dy @ K  # outputs on xi in closed loop
-        drift = (self._Ey - self._Dy @ Kr) @ ones
-        for i, name in enumerate(self.terms[: len(Cu)]):
-            scale = np.abs(self._Cy[i]).max() + 1e-300
-            if abs(self._Fy[i] @ ones) > 1e-12 * scale or abs(drift[i]) > 1e-9 * scale:
-                raise self._unbounded(name)
-        if np.abs(Kr @ ones).max(initial=0.0) > 1e-9 * (np.abs(K).max() + 1e-300):
-            raise self._unbounded("force")
-        q = 2 * np.pi**2 * road.n0**2 * road.gd_n0 * speed
-        b = self.Bw @ ones
-        P = scipy.linalg.solve_continuous_lyapunov(self.A - self.B @ K, -q * np.outer(b, b))
-        rows = np.vstack([Cu, -K])
-        return dict(zip(self.terms, np.einsum("ij,jk,ik->i", rows, P, rows).tolist()))
-
-    def _frequency_responses(self, f, K, Kr):
-        """Closed-loop responses of every term per unit road height at each corner, shape (nf, nterm, nc)."""
-        lm, nq = self.linear, self.nq
-        Kq, Kv = K[:, :nq], K[:, nq:]
-        G = self.static_shape
-        w = 2 * np.pi * f[:, None, None]
-        Z = (lm.K + lm.Bu @ Kq)[None] - w**2 * lm.M[None] + 1j * w * (lm.C + lm.Bu @ Kv)[None]
-        # relative coordinates e = q - G r (K G = K_r), which avoids the cancellation q - G r at low frequency:
-        # Z e = -B_u K_r + w^2 M G + i w (C_r - (C + B_u K_v) G)
-        rhs = (-lm.Bu @ Kr)[None] + w**2 * (lm.M @ G)[None] + 1j * w * (lm.Cr - (lm.C + lm.Bu @ Kv) @ G)[None]
-        E = np.linalg.solve(Z, rhs)  # (nf, nq, nc): e per unit road
-        V = 1j * w * (E + G[None])  # q'
-        U = -Kr[None] - np.einsum("uq,fqc->fuc", Kq, E) - np.einsum("uq,fqc->fuc", Kv, V)
-        cq, cv = self._Cy[:, :nq], self._Cy[:, nq:]
-        Y = (np.einsum("yq,fqc->fyc", cq, E) + np.einsum("yq,fqc->fyc", cv, V) + self._Ey[None]
-             + 1j * w * self._Fy[None] + np.einsum("yu,fuc->fyc", self._Dy, U))
-        return np.concatenate([Y, U], axis=1)
-
-    def _spectral(self, road, speed, tracks, K, Kr) -> dict:
-        lam = np.abs(np.linalg.eigvals(self.A - self.B @ K)) / (2 * np.pi)
-        lam = lam[lam > 0]
-        lo = road.n_min * speed if road.n_min is not None else lam.min() * 1e-4
-        hi = road.n_max * speed if road.n_max is not None else lam.max() * 1e4
-        f = np.geomspace(lo, hi, 24001)
-        n = f / speed
-        tau = self.linear.delays(speed)
-        track = self._track_of()
-        same = track[:, None] == track[None, :]
-        coh = np.where(same[None], 1.0, _rho(tracks, n)[:, None, None])
-        lag = (tau[:, None] - tau[None, :])[None]
-        phase = np.exp(-2j * np.pi * f[:, None, None] * lag)
-        # where the grid no longer resolves the delay phase (2 pi f lag per step > 0.5 rad, far above the vehicle's
-        # modes), a delayed cross term integrates to zero: drop it, or Simpson would alias it
-        resolved = 2 * np.pi * f[:, None, None] * np.abs(lag) * np.log(f[1] / f[0]) < 0.5
-        S = (road.psd(n) / speed)[:, None, None] * coh * phase * resolved  # one-sided [m^2/Hz]
-        H = self._frequency_responses(f, K, Kr)
-        density = np.einsum("fyj,fjk,fyk->fy", H, S, H.conj()).real * f[:, None]  # in d(ln f)
-        log_f = np.log(f)
-        result = {}
-        for i, name in enumerate(self.terms):
-            d = density[:, i]
-            var = scipy.integrate.simpson(d, x=log_f)
-            # power-law tails beyond unbounded ends: a density D f^a (in d ln f) leaves D / |a| beyond the end,
-            # and needs a > 0 below the grid, a < 0 above it
-            for end, inner, sign, bounded in ((0, 1, 1.0, road.n_min is not None),
-                                              (-1, -2, -1.0, road.n_max is not None)):
-                if bounded or d[end] <= 1e-12 * max(d.max(), 1e-300):
-                    continue
-                a = sign * np.log(d[end] / d[inner]) / (log_f[end] - log_f[inner])
-                if a <= 0.05:
-                    raise self._unbounded(name)
-                var += d[end] / a
-            result[name] = float(var)
-        return result
+        closed = self.design.with_feedback(K, Kr, self.terms[len(self.design.outputs):])
+        return response.mean_squares(closed, road, self.linear.layout, speed, tracks=tracks, method=method)
 
     def __repr__(self) -> str:
         return f"LQR({type(self.vehicle).__name__}, weights={self.weights})"

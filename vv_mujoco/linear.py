@@ -18,8 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from . import response
 from ._checks import ParameterError, one_of, positive
 from .params import GRAVITY, Layout, element
+from .response import RoadSystem
 
 __all__ = ["LinearModel", "Mode", "StateSpace"]
 
@@ -82,18 +84,6 @@ class _Output:
     ca: np.ndarray
     dr: np.ndarray
     dv: np.ndarray
-
-
-def _rho(tracks, n) -> np.ndarray:
-    """Cross-track spectral ratio ``S_LR / S`` at spatial frequencies ``n`` for a ``tracks`` specification."""
-    n = np.asarray(n, dtype=float)
-    if isinstance(tracks, str):
-        return np.full_like(n, {"identical": 1.0, "independent": 0.0}[
-            one_of("tracks", tracks, {"identical", "independent"})])
-    rho = np.asarray(tracks(n) if callable(tracks) else tracks, dtype=float) * np.ones_like(n)
-    if not np.all((rho >= 0) & (rho <= 1)):
-        raise ParameterError(f"tracks (cross-track ratio rho) must lie in [0, 1], got {tracks!r}")
-    return rho
 
 
 class LinearModel:
@@ -208,19 +198,40 @@ class LinearModel:
         return tuple(self._outputs)
 
     def _eliminated(self, name: str):
-        """Output ``name`` as ``(cq, cv, dr, dv)`` with the acceleration replaced by the equations of motion."""
-        if name not in self._outputs:
-            raise ParameterError(f"output must be one of {list(self._outputs)}, got {name!r}")
-        o = self._outputs[name]
+        """Output ``name`` as ``(cq, cv, dr, dv, du)`` with the acceleration replaced by the equations of motion."""
+        o = self._outputs[self._check_output(name)]
         w = np.linalg.solve(self.M, o.ca)  # M symmetric: ca M^-1 = (M^-1 ca)^T
-        return o.cq - w @ self.K, o.cv - w @ self.C, o.dr + w @ self.Kr, o.dv + w @ self.Cr
+        return o.cq - w @ self.K, o.cv - w @ self.C, o.dr + w @ self.Kr, o.dv + w @ self.Cr, w @ self.Bu
+
+    def output_from(self, name: str, q, qd, qdd, road, road_rate) -> np.ndarray:
+        """The record of output ``name`` from records of the coordinates about static equilibrium.
+
+        ``y = c_q q + c_v q' + c_a q'' + d_r r + d_v r'`` with the output's own coefficients (no use of the linear
+        equations of motion, so it holds for a nonlinear simulation as well).
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`outputs`.
+        q, qd, qdd : array_like
+            (nt, nq) coordinates from static equilibrium [m, rad], their rates and accelerations.
+        road, road_rate : array_like
+            (nt, ncorner) road heights [m] and rates [m/s] under the corners.
+        """
+        o = self._outputs[self._check_output(name)]
+        return q @ o.cq + qd @ o.cv + qdd @ o.ca + road @ o.dr + road_rate @ o.dv
 
     # ---------------------------------------------------------------------------------------- state space
-    def state_space(self) -> StateSpace:
-        """The model in state-space form (see :class:`StateSpace` for the input and output order)."""
+    def _first_order(self) -> tuple[np.ndarray, np.ndarray]:
+        """The state matrix ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` on ``[q, q']`` and ``M^-1`` (the only place A is
+        built)."""
         nq = self.M.shape[0]
         Minv = np.linalg.inv(self.M)
-        A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-Minv @ self.K, -Minv @ self.C]])
+        return np.block([[np.zeros((nq, nq)), np.eye(nq)], [-Minv @ self.K, -Minv @ self.C]]), Minv
+
+    def state_space(self) -> StateSpace:
+        """The model in state-space form (see :class:`StateSpace` for the input and output order)."""
+        A, Minv = self._first_order()
         rate = self._has_road_rate
         names = self.layout.corner_names
         inputs = [element("road", c) for c in names]
@@ -234,13 +245,46 @@ class LinearModel:
         B = np.vstack([np.zeros_like(G), Minv @ G])
         rows_c, rows_d = [], []
         for name in self.outputs:
-            cq, cv, dr, dv = self._eliminated(name)
-            o = self._outputs[name]
+            cq, cv, dr, dv, du = self._eliminated(name)
             rows_c.append(np.concatenate([cq, cv]))
-            du = np.linalg.solve(self.M, o.ca) @ self.Bu
             rows_d.append(np.concatenate([dr, dv, du] if rate else [dr, du]))
         states = self.coordinates + tuple(f"{c}_rate" for c in self.coordinates)
         return StateSpace(A, B, np.array(rows_c), np.array(rows_d), states, tuple(inputs), self.outputs)
+
+    def static_shape(self) -> np.ndarray:
+        """``G = K^-1 K_r``: the static displacement of every coordinate per unit road height at each corner,
+        shape (nq, ncorner) [m/m, rad/m] (a rigid lift of the car when every corner sees the same road)."""
+        return np.linalg.solve(self.K, self.Kr)
+
+    def road_system(self, outputs=None) -> RoadSystem:
+        """The model driven by the road, in the relative coordinates ``x = [q - G r, q']`` (:meth:`static_shape`).
+
+        With ``K G = K_r`` the equations of motion become ``x' = A x + B_u u + B_v r'``, ``B_u = [0; M^-1 B_u]``,
+        ``B_v = [-G; M^-1 C_r]``: the road enters through its rate only, and an output ``y = C x + D_u u + D_r r
+        + D_v r'`` keeps a road-height term ``D_r = c_q G + d_r`` only where the car cannot follow the road rigidly
+        (the warp of four corners on three body dofs). ``D_r`` entries below ``1e-12`` of the output's largest
+        state coefficient are rounding and set to 0. This is the system :mod:`vv_mujoco.response` evaluates on
+        random roads and the LQR is designed on.
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            Output names (default all :attr:`outputs`).
+        """
+        names = self.outputs if outputs is None else tuple(map(self._check_output, outputs))
+        A, Minv = self._first_order()
+        nq, nc = self.M.shape[0], len(self.layout.corners)
+        G = self.static_shape()
+        rows = [self._eliminated(name) for name in names]
+        C = np.array([np.concatenate([cq, cv]) for cq, cv, *_ in rows]).reshape(len(rows), 2 * nq)
+        Dr = np.array([cq @ G + dr for cq, _, dr, _, _ in rows]).reshape(len(rows), nc)
+        scale = np.abs(C).max(axis=1, initial=0.0)[:, None] + 1e-300
+        Dr = np.where(np.abs(Dr) > 1e-12 * scale, Dr, 0.0)
+        Dv = np.array([dv for *_, dv, _ in rows]).reshape(len(rows), nc)
+        Du = np.array([du for *_, du in rows]).reshape(len(rows), nc)
+        Bu = np.vstack([np.zeros((nq, nc)), Minv @ self.Bu])
+        Bv = np.vstack([-G, Minv @ self.Cr])
+        return RoadSystem(A, Bu, np.zeros_like(Bv), Bv, C, Du, Dr, Dv, names)
 
     @property
     def _has_road_rate(self) -> bool:
@@ -249,9 +293,10 @@ class LinearModel:
     # ------------------------------------------------------------------------------------------------ statics
     def static_state(self) -> np.ndarray:
         """Static displacement of every coordinate from the unloaded geometry under gravity, ``K^-1 f_g`` [m, rad]."""
-        return np.linalg.solve(self.K, self._gravity_force())
+        return np.linalg.solve(self.K, self.gravity_force())
 
-    def _gravity_force(self) -> np.ndarray:
+    def gravity_force(self) -> np.ndarray:
+        """The weights as generalized forces ``f_g`` [N, N m]: ``-m g`` on heave and ``-m_u g`` on every wheel."""
         f = np.zeros(self.M.shape[0])
         f[self.layout.dofs.index("heave")] = -self.layout.mass * GRAVITY
         f[len(self.layout.dofs):] = -np.diag(self.M)[len(self.layout.dofs):] * GRAVITY
@@ -326,9 +371,7 @@ class LinearModel:
 
     def delays(self, speed: float) -> np.ndarray:
         """Time [s] after which each corner meets the road the front corners see at t = 0: ``(x_front - x) / v``."""
-        speed = positive("speed", speed, "m/s")
-        x = np.array([c.x for c in self.layout.corners])
-        return (x.max() - x) / speed
+        return response.delays(self.layout, positive("speed", speed, "m/s"))
 
     def _track_of(self) -> np.ndarray:
         """Road track of each corner: 0 for left and centre corners, 1 for right ones (y < 0)."""
@@ -429,7 +472,7 @@ class LinearModel:
             ``spectral`` integrates ``sum_jk H_j S_jk conj(H_k)`` over frequency. ``lyapunov`` solves
             ``A P + P A^T + q B B^T = 0`` for white road velocity of intensity ``q = 2 pi^2 n0^2 Gd(n0) v``
             (valid for w = 2, no band limit, every corner on one undelayed input). ``auto`` picks ``lyapunov``
-            when it is valid.
+            when it is valid. Both are :func:`vv_mujoco.response.mean_squares` of :meth:`road_system`.
 
         Returns
         -------
@@ -442,14 +485,9 @@ class LinearModel:
             When an output's variance is unbounded for this road (e.g. 1/8-car acceleration with no ``n_max``).
         """
         speed = positive("speed", speed, "m/s")
-        outputs = self.default_rms_outputs() if outputs is None else tuple(map(self._check_output, outputs))
-        method = one_of("method", method, {"auto", "spectral", "lyapunov"})
-        lyap_ok = self._lyapunov_valid(road, speed, tracks)
-        if method == "lyapunov" and not lyap_ok:
-            raise ParameterError("method 'lyapunov' needs w = 2, no band limit and one undelayed road input")
-        if method == "lyapunov" or (method == "auto" and lyap_ok):
-            return self._rms_lyapunov(road, speed, outputs)
-        return self._rms_spectral(road, speed, tracks, outputs)
+        system = self.road_system(self.default_rms_outputs() if outputs is None else outputs)
+        mean_squares = response.mean_squares(system, road, self.layout, speed, tracks=tracks, method=method)
+        return {name: float(np.sqrt(value)) for name, value in mean_squares.items()}
 
     def periodic_rms(self, profile, speed: float, *, outputs=None) -> dict:
         """Steady-state RMS responses to one realization: a periodic profile driven at ``speed``.
@@ -480,88 +518,3 @@ class LinearModel:
         Q = self._road_frf(freqs)
         return {name: float(np.sqrt(0.5 * np.sum(np.abs(np.sum(self._output_frf(freqs, name, Q) * R, axis=1)) ** 2)))
                 for name in outputs}
-
-    def _lyapunov_valid(self, road, speed, tracks) -> bool:
-        one_track = len(set(self._track_of())) == 1 or (not callable(tracks) and np.all(_rho(tracks, 1.0) == 1.0))
-        undelayed = np.ptp(self.delays(speed)) == 0
-        return road.w == 2.0 and road.n_min is None and road.n_max is None and one_track and undelayed
-
-    def _rms_lyapunov(self, road, speed, outputs) -> dict:
-        nq = self.M.shape[0]
-        h = self._rigid_heave()
-        ones = np.ones(len(self.layout.corners))
-        Minv = np.linalg.inv(self.M)
-        A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-Minv @ self.K, -Minv @ self.C]])
-        B = np.concatenate([-h, Minv @ self.Cr @ ones])
-        q = 2 * np.pi**2 * road.n0**2 * road.gd_n0 * speed
-        P = scipy.linalg.solve_continuous_lyapunov(A, -q * np.outer(B, B))
-        result = {}
-        for name in outputs:
-            cq, cv, dr, dv = self._eliminated(name)
-            drift, feed = cq @ h + dr @ ones, dv @ ones
-            scale = np.abs(np.concatenate([cq, cv])).max() + 1e-300
-            if abs(drift) > 1e-9 * scale or abs(feed) > 1e-12 * scale:
-                raise ParameterError(f"the variance of {name} is unbounded for a road without band limits; "
-                                     "give the RoadPSD n_min and n_max")
-            c = np.concatenate([cq, cv])
-            result[name] = float(np.sqrt(c @ P @ c))
-        return result
-
-    def _rigid_heave(self) -> np.ndarray:
-        """The coordinate vector of a rigid vertical translation of the whole vehicle."""
-        h = np.zeros(self.M.shape[0])
-        h[self.layout.dofs.index("heave")] = 1.0
-        h[len(self.layout.dofs):] = 1.0
-        return h
-
-    def _rms_spectral(self, road, speed, tracks, outputs) -> dict:
-        f_lo, f_hi, bounded = self._band(road, speed)
-        n_points = 24001
-        f = np.geomspace(f_lo, f_hi, n_points)
-        S = self._input_cross_spectrum(road, speed, tracks, f)
-        Q = self._road_frf(f)
-        result = {}
-        for name in outputs:
-            H = self._output_frf(f, name, Q)
-            density = np.einsum("fj,fjk,fk->f", H, S, H.conj()).real * f  # integrand in d(ln f)
-            variance = scipy.integrate.simpson(density, x=np.log(f))
-            if not bounded:
-                variance += self._power_law_tails(density, np.log(f), name)
-            result[name] = float(np.sqrt(variance))
-        return result
-
-    @staticmethod
-    def _power_law_tails(density, log_f, name) -> float:
-        """Variance beyond the ends of an unbounded integration, for densities that fall as power laws there.
-
-        A density ``D f^-p`` in ``d(ln f)`` leaves ``D(f_end) / p`` beyond the end; ``p <= 0`` means divergence.
-        """
-        tails = 0.0
-        for end, inner in ((0, 1), (-1, -2)):
-            if density[end] <= 1e-12 * density.max():
-                continue
-            p = -np.log(density[end] / density[inner]) / abs(log_f[end] - log_f[inner])
-            if p <= 0.05:
-                raise ParameterError(f"the variance of {name} is unbounded for a road without band limits; "
-                                     "give the RoadPSD n_min and n_max")
-            tails += density[end] / p
-        return tails
-
-    def _band(self, road, speed):
-        """Temporal frequency band [Hz] of the integration, and whether the road itself bounds it."""
-        fn = self.natural_frequencies()
-        lo = road.n_min * speed if road.n_min is not None else fn.min() * 1e-4
-        hi = road.n_max * speed if road.n_max is not None else fn.max() * 1e4
-        return lo, hi, road.n_min is not None and road.n_max is not None
-
-    def _input_cross_spectrum(self, road, speed, tracks, f) -> np.ndarray:
-        """One-sided cross-spectral matrix of the corner road inputs [m^2/Hz], shape (nf, nc, nc)."""
-        n = f / speed
-        G = road.psd(n) / speed
-        tau = self.delays(speed)
-        track = self._track_of()
-        rho = _rho(tracks, n)
-        same = track[:, None] == track[None, :]
-        coh = np.where(same[None], 1.0, rho[:, None, None])
-        phase = np.exp(-2j * np.pi * f[:, None, None] * (tau[:, None] - tau[None, :])[None])
-        return G[:, None, None] * coh * phase

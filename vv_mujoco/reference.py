@@ -56,9 +56,7 @@ class ReferenceResponse:
         for j, corner in enumerate(names):
             if name == (f"tire_force_{corner}" if corner else "tire_force"):
                 return self.tire_force[:, j] - self.static_tire_force[j]
-        o = lm._outputs[lm._check_output(name)]
-        dq = self.q - lm.static_state()
-        return dq @ o.cq + self.qd @ o.cv + self.qdd @ o.ca + self.road @ o.dr + self.road_rate @ o.dv
+        return lm.output_from(name, self.q - lm.static_state(), self.qd, self.qdd, self.road, self.road_rate)
 
 
 def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: float = 1e-10, atol: float = 1e-12,
@@ -88,7 +86,7 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
     P = lm.P
     Ks = lm.K - P @ np.diag(kt) @ P.T
     Cs = lm.C - P @ np.diag(ct) @ P.T
-    fg = lm._gravity_force()
+    fg = lm.gravity_force()
     Minv = np.linalg.inv(lm.M)
     nq = lm.M.shape[0]
 
@@ -133,15 +131,13 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
         contact = contact.copy()
         contact[j] = not contact[j]
         events.append((float(t0), lm.layout.corner_names[j], "landing" if contact[j] else "lift-off"))
-    stop_events.sort()
     t = np.concatenate(pieces_t)
     Y = np.concatenate(pieces_y, axis=1).T
     force = np.array([np.maximum(tire_argument(ti, yi), 0.0) for ti, yi in zip(t, Y)])
     qdd = np.array([accel(ti, yi, fi) for ti, yi, fi in zip(t, Y, force)])
-    static = kt * (-P.T @ lm.static_state())
     z, rate = road.at(lm.layout, speed, t)
-    return ReferenceResponse(t, Y[:, :nq], Y[:, nq:], qdd, force, static, z, rate, lm, tuple(events),
-                             tuple(stop_events))
+    return ReferenceResponse(t, Y[:, :nq], Y[:, nq:], qdd, force, kt * (-P.T @ lm.static_state()), z, rate, lm,
+                             tuple(events), tuple(sorted(stop_events)))
 
 
 class _Suspension:
@@ -153,7 +149,7 @@ class _Suspension:
         self.corners = []  # (index, corner, travel vector a, a.q0)
         for j, c in enumerate(lm.layout.corners):
             if c.has_wheel and (c.stops or c.damper or c.ks3 > 0 or c.semi_active):
-                a = lm._travel[c.name][0]
+                a = lm.Bu[:, j]  # the travel direction: body point minus wheel, along which the active force acts
                 self.corners.append((j, c, a, float(a @ q0)))
         self.events, self.labels = [], []
         nq = lm.M.shape[0]

@@ -53,6 +53,7 @@ __all__ = [
     "SweptSine",
     "Composite",
     "coherence_model",
+    "track_ratio",
     "compose",
     "sampled",
     "taper",
@@ -383,7 +384,7 @@ class RoadPSD:
         rng = _rng(seed)
         n = np.arange(1, count // 2 + 1) / length
         amplitude = self._band_amplitudes(n, length, dx, n_min, n_max)
-        rho = _track_ratio(tracks, n)
+        rho = track_ratio(tracks, n)
         spectrum = 0.5 * count * amplitude * np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, n.size))
         left = _synthesise(spectrum, count)
         if rho is None:
@@ -411,10 +412,26 @@ class RoadPSD:
         return amplitude
 
 
-def _track_ratio(tracks, n: np.ndarray) -> np.ndarray | None:
-    """Return rho(n_i) for the right track (None for a single track); see RoadPSD.sample."""
+def track_ratio(tracks, n) -> np.ndarray | None:
+    """Cross-spectral ratio ``rho(n) = S_LR(n) / Gd(n)`` of the right wheel track to the left one.
+
+    Parameters
+    ----------
+    tracks : None, "identical", "independent", float or callable
+        ``None``: a single track (no right track of its own; None is returned). "identical" is rho = 1,
+        "independent" rho = 0, a float a constant rho in [0, 1], a callable ``rho(n)`` maps spatial frequency
+        [cycle/m] to [0, 1] (e.g. :func:`coherence_model`). The ordinary coherence is ``rho^2``.
+    n : float or array_like
+        Spatial frequencies [cycle/m].
+
+    Returns
+    -------
+    numpy.ndarray or None
+        rho at each ``n`` [dimensionless], the shape of ``n``.
+    """
     if tracks is None:
         return None
+    n = np.asarray(n, dtype=float)
     if isinstance(tracks, str):
         return np.full_like(n, 1.0 if one_of("tracks", tracks, _TRACK_CHOICES) == "identical" else 0.0)
     if callable(tracks):

@@ -15,6 +15,7 @@ import numpy as np
 
 from ._checks import ParameterError, positive
 from .linear import LinearModel
+from .params import element
 from .roads import Sine
 from .sim import Simulator
 
@@ -81,7 +82,7 @@ def separation_map(vehicle, freqs_hz, amplitudes, *, corner: str | None = None, 
         duration = settle + cycles / f
         sim = Simulator(vehicle, Sine(float(grid[0]), speed / f), speed)
         runs = sim.run_batch(duration, roads=[Sine(float(a), speed / f) for a in grid])
-        static = sim.plant.static_tire_force[j]
+        static = sim.static_state()[element("tire", corner)]
         for k, traj in enumerate(runs):
             steady = traj.t >= settle
             air = ~traj.in_contact[steady, j]
