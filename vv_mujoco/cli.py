@@ -154,7 +154,8 @@ def rollout_command(args) -> int:
 
 def separation_command(args) -> int:
     """Simulate the separation map of a preset and plot it with the analytic limit Y_sep(f)."""
-    from .separation import plot_separation_map, separation_map
+    from .plots import plot_separation_map
+    from .separation import separation_map
 
     car = _MODELS[args.model]()
     freqs = np.geomspace(args.fmin, args.fmax, args.nf)
@@ -174,7 +175,8 @@ def separation_command(args) -> int:
 def hysteresis_command(args) -> int:
     """Force-deflection loops of a damper law; prints the energy dissipated per cycle (book eq. 4.13)."""
     import vv_mujoco as vv
-    from .elements import hysteresis_loop, loop_energy, plot_hysteresis
+    from .elements import hysteresis_loop, loop_energy
+    from .plots import plot_hysteresis
 
     mr = None if args.mr_alpha <= 0 else vv.MRDamper(args.mr_alpha, args.mr_i_max)
     corner = vv.Corner(mu=45.0, ks=20e3, cs=args.cs, kt=200e3, semi_active=mr,

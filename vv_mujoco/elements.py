@@ -39,8 +39,7 @@ import numpy as np
 from ._checks import ParameterError, in_range, nonnegative, positive
 
 __all__ = ["BumpStops", "Damper", "SemiActiveDamper", "MRDamper", "STIFF_SLOPE", "damper_force", "stick_slip_law",
-           "stiff_laws",
-           "yield_force", "hysteresis_loop", "loop_energy", "plot_hysteresis"]
+           "stiff_laws", "yield_force", "hysteresis_loop", "loop_energy"]
 
 
 @dataclass(frozen=True)
@@ -321,16 +320,3 @@ def loop_energy(x, force) -> float:
     linear damper), by the trapezoidal rule."""
     x, force = np.asarray(x, dtype=float), np.asarray(force, dtype=float)
     return float(-np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(x)))
-
-
-def plot_hysteresis(corner, amplitude: float, frequencies, *, current=0.0, ax=None):
-    """Plot the damper's force-deflection loops at several frequencies [Hz] (matplotlib, optional dependency)."""
-    import matplotlib.pyplot as plt
-
-    ax = ax or plt.figure(figsize=(5, 4)).gca()
-    for f in np.atleast_1d(frequencies):
-        x, force = hysteresis_loop(corner, amplitude, float(f), current=current)
-        ax.plot(1e3 * x, force, label=f"{f:g} Hz, {loop_energy(x, force):.3g} J/cycle")
-    ax.set(xlabel="travel [mm] (+ extension)", ylabel="damper force [N]", title="damper hysteresis loops")
-    ax.legend()
-    return ax

@@ -5,6 +5,7 @@ For each road frequency f and amplitude Y a harmonic road ``Y sin(2 pi f t)`` dr
 a wheel separates, the airborne time fraction, the peak wheel lift above the road and the landing impact (the largest
 tire force over the static load). :func:`separation_onset` finds the smallest amplitude that separates on a fine
 amplitude grid around the analytic limit :meth:`~vv_mujoco.linear.LinearModel.separation_limit`.
+:func:`vv_mujoco.plots.plot_separation_map` draws a map.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from .params import element
 from .roads import Sine
 from .sim import Simulator
 
-__all__ = ["SeparationMap", "separation_map", "separation_onset", "plot_separation_map"]
+__all__ = ["SeparationMap", "separation_map", "separation_onset"]
 
 
 @dataclass(frozen=True)
@@ -106,19 +107,3 @@ def separation_onset(vehicle, freqs_hz, *, corner: str | None = None, span: floa
     found = result.separated.any(axis=1)
     onset = np.where(found, result.amplitudes[np.arange(first.size), first], np.nan)
     return {"freqs": result.freqs, "onset": onset, "limit": result.limit, "ratio": onset / result.limit}
-
-
-def plot_separation_map(result: SeparationMap, ax=None):
-    """Plot the airborne fraction over the (frequency, amplitude) plane with the analytic limit curve (matplotlib)."""
-    import matplotlib.pyplot as plt
-
-    ax = ax or plt.figure(figsize=(6, 4)).gca()
-    f = np.repeat(result.freqs[:, None], result.amplitudes.shape[1], axis=1)
-    mesh = ax.scatter(f.ravel(), result.amplitudes.ravel(), c=result.airborne_fraction.ravel(), cmap="viridis",
-                      s=18, vmin=0.0, vmax=max(float(result.airborne_fraction.max()), 1e-9))
-    ax.plot(result.curve_freqs, result.curve, "r-", label="analytic limit $Y_{sep}(f)$")
-    ax.set(xscale="log", yscale="log", xlabel="road frequency [Hz]", ylabel="road amplitude [m]",
-           title=f"tire-road separation{' (' + result.corner + ')' if result.corner else ''}")
-    ax.figure.colorbar(mesh, ax=ax, label="airborne time fraction")
-    ax.legend()
-    return ax
