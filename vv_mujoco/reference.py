@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ._road_input import RoadInput, Speed
+from .roads.input import RoadInput, Speed
 from .elements import damper_force
 from .linear import LinearModel
 

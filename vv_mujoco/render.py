@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._checks import ParameterError, positive
-from ._road_input import RoadInput, distances
+from .roads.input import RoadInput, distances
 from .mjcf import build_model
 from .params import element
 from .roads import Profile, sampled

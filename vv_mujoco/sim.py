@@ -1,7 +1,7 @@
 """Simulation of the MJCF models over a road: single runs with an optional controller, and batched rollouts.
 
 The vehicle does not translate in MuJoCo; the road moves under it (corner distances and tracks: see
-:mod:`vv_mujoco._road_input`). The road element of each corner is fed the road height and rate at the middle of each
+:mod:`vv_mujoco.roads.input`). The road element of each corner is fed the road height and rate at the middle of each
 step, ``t + dt/2``, which removes the half-step lag of a zero-order hold (see ``../shared/refs/mujoco.md``).
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 from ._checks import ParameterError, one_of, positive
 from .elements import STIFF_SLOPE, MRDamper, SemiActiveDamper, stiff_laws
 from .mjcf import MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, build_model
-from ._road_input import RoadInput, Speed, distances
+from .roads.input import RoadInput, Speed, distances
 from .params import GRAVITY, element
 
 __all__ = ["Simulator", "Trajectory", "SimulationError", "VehicleState"]

@@ -118,7 +118,7 @@ from gymnasium import spaces
 
 from .. import roads as _roads
 from .._checks import ParameterError
-from .._road_input import RoadInput, Speed, distances
+from ..roads.input import RoadInput, Speed, distances
 from ..metrics import ride_metrics, weighting_sos
 from ..mjcf import build_spec
 from ..params import GRAVITY, element

@@ -12,7 +12,7 @@ import numpy as np
 
 from scipy.integrate import cumulative_simpson
 
-from ._checks import ParameterError, positive
+from .._checks import ParameterError, positive
 
 __all__ = ["RoadInput", "Speed", "as_speed", "distances"]
 
