@@ -18,6 +18,7 @@ import pytest
 import scipy.signal
 
 from vv_mujoco._checks import ParameterError
+from vv_mujoco.metrics.weighting import ChunkFilter
 from vv_mujoco.metrics import (
     COMFORT_MULTIPLIERS,
     HEALTH_MULTIPLIERS,
@@ -208,6 +209,23 @@ def test_weighted_filters_each_column_of_a_2d_signal():
     both = weighted(x, fs, "k")
     assert np.allclose(both[:, 0], weighted(x[:, 0], fs, "k"))
     assert np.allclose(both[:, 1], weighted(x[:, 1], fs, "k"))
+
+
+@pytest.mark.parametrize("steps", [1, 10, 16])
+def test_chunk_filter_steps_like_sosfilt_from_rest(steps):
+    """Asserts that ChunkFilter, advanced ``steps`` samples per matrix product, gives scipy.signal.sosfilt's output
+    of the same Wk filter from rest, to 1e-10 of the output scale (the block matrix holds powers of the filter's
+    state matrix, whose rounding reaches a few 1e-12)."""
+    sos = weighting_sos(4000.0, "k")
+    chunk = ChunkFilter(sos, steps)
+    u = np.random.default_rng(3).standard_normal(160 * steps)
+    state, out = np.zeros(chunk.order), []
+    for block in u.reshape(-1, steps):
+        y = chunk.matrix @ np.concatenate([block, state])
+        out.append(y[:steps])
+        state = y[steps:]
+    expected = scipy.signal.sosfilt(sos, u)
+    np.testing.assert_allclose(np.concatenate(out), expected, rtol=0, atol=1e-10 * np.abs(expected).max())
 
 
 # --- comfort metrics -------------------------------------------------------------------------------------------------
