@@ -1,0 +1,18 @@
+"""Suspension controllers: passive, skyhook, groundhook, hybrid (ideal active and semi-active) and LQR.
+
+Every controller is a callable ``controller(t, state) -> numpy.ndarray`` that returns the active suspension force
+``u`` [N] per corner (+ extends the suspension: it pushes the body up and the wheel down, see
+:mod:`vv_mujoco.params`), reading only the documented attributes of the state object (a
+:class:`~vv_mujoco.sim.VehicleState`, or any object with the same attributes). Pure numpy/scipy: this package never
+imports MuJoCo.
+
+* :mod:`~vv_mujoco.control.hooks`: :class:`Passive`, :class:`Skyhook`, :class:`Groundhook` and :class:`Hybrid`,
+  each ideal active or semi-active (a variable damper in ``[c_min, c_max]``, :data:`MODES`).
+* :mod:`~vv_mujoco.control.lqr`: :class:`LQR`, full-state feedback designed on the analytic twin
+  (:class:`~vv_mujoco.linear.LinearModel`) with the road as a disturbance, and its expected cost on ISO 8608 roads.
+"""
+
+from .hooks import MODES, Groundhook, Hybrid, Passive, Skyhook
+from .lqr import DEFAULT_LQR_WEIGHTS, LQR
+
+__all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "Groundhook", "Hybrid", "Passive", "Skyhook"]
