@@ -42,7 +42,9 @@ def steady_amplitude(t, y, freq_hz, periods):
 
 
 def textbook_quarter_car(car, w_travel, w_tire, w_u):
-    """Hrovat's quarter-car LQR (refs/control.md 6.2) on x = [zs - zu, zs', zu - zr, zu'], solved here."""
+    """Hrovat's quarter-car LQR (Hrovat 1997, Automatica 33(10):1781-1817) on the textbook state
+    x = [zs - zu, zs', zu - zr, zu'] of Jazar & Marzbani (2024), eqs. 3.15-3.16, with the white road rate as the
+    disturbance, solved here."""
     ms, mu, ks, c, kt = car.ms, car.mu, car.ks, car.cs, car.kt
     A = np.array([[0, 1, 0, -1], [-ks / ms, -c / ms, 0, c / ms], [0, 0, 0, 1], [ks / mu, c / mu, -kt / mu, -c / mu]])
     Bu = np.array([[0], [1 / ms], [0], [-1 / mu]])

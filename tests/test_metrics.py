@@ -2,7 +2,7 @@
 
 References are typed in here with their source; none is computed by the module under test. The analog weighting
 formula used as a dense reference (``_iso_formula``) is written out again below, in ISO's ratio form, from
-ISO 2631-1 Annex A / ISO 8041-1 Formulae 1-5 as quoted in refs/iso.md 2.1.
+ISO 2631-1:1997 Annex A (Formulae A.1-A.5; identical to ISO 8041-1:2017 Formulae 1-5).
 """
 
 from __future__ import annotations
@@ -78,14 +78,15 @@ ISO2631_TABLE3_WK = {
     5.0: 1039, 6.3: 1054, 8.0: 1036, 10.0: 988, 12.5: 902, 16.0: 768, 20.0: 636, 25.0: 513, 31.5: 405, 40.0: 314,
     50.0: 246, 63.0: 186, 80.0: 132,
 }
-# refs/iso.md 2.1 "Weighting factors": listed under nominal labels but computed at the exact centres 10^(n/10)
-# (n in the key); 3 significant figures.
-ISO_MD = {
+# Weighting factors of the ISO 2631-1 Annex A formulae, evaluated independently of the package at the exact
+# one-third-octave centres 10^(n/10) Hz (n in the key), 3 significant figures (they agree with the ISO 8041-1
+# Annex B values listed under the nominal labels, e.g. 1.054 for Wk at 6.3 Hz).
+EXACT_CENTRE_FACTORS = {
     "k": {-3: 0.419, 0: 0.482, 3: 0.531, 6: 0.965, 7: 1.039, 8: 1.054, 9: 1.037, 10: 0.988, 11: 0.899, 12: 0.774,
           13: 0.637, 15: 0.403, 17: 0.245, 19: 0.134},
     "d": {-3: 0.854, 0: 1.011, 1: 1.007, 3: 0.891, 6: 0.514, 9: 0.255, 12: 0.127},
 }
-# ISO 2631-1 Annex A parameters (refs/iso.md 2.1 table): f1, f2, f3, f4, Q4, f5, Q5, f6, Q6, K; inf collapses a stage.
+# ISO 2631-1 Table A.1 parameters: f1, f2, f3, f4, Q4, f5, Q5, f6, Q6, K; inf collapses a stage.
 INF = math.inf
 ISO_PARAMETERS = {
     "k": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0),
@@ -95,7 +96,7 @@ ISO_PARAMETERS = {
 
 
 def _iso_formula(f, name):
-    """|H| written out from ISO 2631-1 Annex A (refs/iso.md 2.1), stage by stage in the standard's own form."""
+    """|H| written out from ISO 2631-1 Annex A, stage by stage in the standard's own form."""
     f1, f2, f3, f4, q4, f5, q5, f6, q6, k = ISO_PARAMETERS[name]
     s = 2j * np.pi * np.asarray(f, dtype=float)
 
@@ -147,9 +148,9 @@ def test_wk_matches_iso2631_table3_at_nominal_frequencies():
 
 
 @pytest.mark.parametrize("name", ["k", "d"])
-def test_weighting_magnitude_matches_refs_values_at_exact_centres(name):
-    """Asserts that |W| equals the factors listed in refs/iso.md within 0.5 % at 10^(n/10) Hz."""
-    for n, factor in ISO_MD[name].items():
+def test_weighting_magnitude_matches_factors_at_exact_centres(name):
+    """Asserts that |W| equals the independently evaluated factors within 0.5 % at 10^(n/10) Hz."""
+    for n, factor in EXACT_CENTRE_FACTORS[name].items():
         assert weighting_magnitude(_centre(n), name) == pytest.approx(factor, rel=0.005), n
 
 
@@ -305,7 +306,7 @@ def test_vector_sum_uses_axis_multipliers():
     assert a_v(0.3, 0.4, 1.2, k=HEALTH_MULTIPLIERS) == pytest.approx(math.sqrt(0.42**2 + 0.56**2 + 1.2**2), rel=1e-12)
 
 
-# ISO 2631-1 Annex C.2.3 (refs/iso.md 2.2), typed in: the standard's overlapping ranges [m/s^2].
+# ISO 2631-1:1997 Annex C.2.3, typed in: the standard's overlapping ranges [m/s^2].
 ANNEX_C = [("not uncomfortable", None, 0.315), ("a little uncomfortable", 0.315, 0.63),
            ("fairly uncomfortable", 0.5, 1.0), ("uncomfortable", 0.8, 1.6), ("very uncomfortable", 1.25, 2.5),
            ("extremely uncomfortable", 2.0, None)]

@@ -42,7 +42,7 @@ from vv_mujoco.roads import (
     welch_psd,
 )
 
-# ISO 8608:2016 Table C.2 geometric means of Gd(n0) [m^3], w = 2, n0 = 0.1 cycle/m (iso.md section 1.2).
+# ISO 8608:2016 Table C.2 geometric means of Gd(n0) [m^3], w = 2, n0 = 0.1 cycle/m.
 ISO_MEANS = {
     "A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6, "E": 4096e-6, "F": 16384e-6, "G": 65536e-6, "H": 262144e-6
 }
@@ -165,7 +165,7 @@ def test_generated_iso_profile_matches_target_psd_and_variance(letter):
     ratios = _band_ratios(n, np.mean(spectra, axis=0), target, BAND[0] + 2 * df, BAND[1] - 2 * df, 3)
     assert ratios.size == 24
     assert np.max(np.abs(ratios - 1.0)) < 0.10, ratios
-    analytic = gd * N0**2 * (1.0 / BAND[0] - 1.0 / BAND[1])  # iso.md section 1.3, w = 2
+    analytic = gd * N0**2 * (1.0 / BAND[0] - 1.0 / BAND[1])  # integral of gd (N0/n)^2 over the band, w = 2
     assert np.max(np.abs(np.array(variances) / analytic - 1.0)) < 0.05
 
 
@@ -339,7 +339,7 @@ def test_event_shapes_match_closed_forms():
     assert CosineBump(0.08, 2.0, start=1.0)([0.9, 1.0, 1.5, 2.0, 3.0, 3.1]) == pytest.approx([0, 0, 0.04, 0.08, 0, 0])
     assert HalfSineBump(0.05, 0.6)(0.3) == pytest.approx(0.05)
     assert HalfSineBump(0.05, 0.6).slope(0.0) == pytest.approx(math.pi * 0.05 / 0.6)
-    hump = SpeedHump()  # ITE 3.5 in x 12 ft (iso.md section 1.5)
+    hump = SpeedHump()  # ITE 3.5 in x 12 ft (http://www.ite.org/traffic/hump.asp)
     assert (hump.height, hump.length) == (0.089, 3.66) and hump(1.83) == pytest.approx(0.089) and hump(3.66) == 0.0
     assert Pothole(0.04, 0.5, start=2.0)(2.25) == pytest.approx(-0.04)
     step = Step(0.1, start=1.0, ramp_length=0.2)
@@ -519,7 +519,8 @@ def test_iri_of_iso_road_matches_gaussian_random_vibration_estimate(letter):
     """Asserts mean IRI over 4 seeds of 2 km equals 1000 sqrt(2/pi) sigma_y within 2 %.
 
     sigma_y^2 = integral over the band of |H(n)|^2 sinc^2(n B) sinc^2(n dx) Gv, with the white slope PSD
-    Gv = 4 pi^2 n0^2 Gd(n0) of a w = 2 road (iso.md section 1.1), and mean|y| = sqrt(2/pi) sigma_y for Gaussian y.
+    Gv = (2 pi n)^2 Gd(n) = 4 pi^2 n0^2 Gd(n0) of an ISO 8608 w = 2 road, and mean|y| = sqrt(2/pi) sigma_y for
+    Gaussian y.
     So IRI = c sqrt(Gd(n0)); for class C (256e-6 m^3) this derivation gives 8.7 m/km. The 2 % covers the 11 m
     transient over 2 km (< 0.5 %) and seed spread (0.35 % measured).
     """

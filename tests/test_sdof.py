@@ -206,7 +206,8 @@ def test_log_decrement_matches_simulated_peaks(zeta):
 
 def test_log_decrement_differs_from_the_book_approximation():
     """Asserts the exact 1.9760 at zeta = 0.3 against the book's eq. 2.6 approximation 2 pi zeta = 1.8850."""
-    # Values from /work/shared/refs/book.md, note under eq. 2.6.
+    # Jazar & Marzbani (2024), eq. 2.6 (p. 20) gives the small-damping form delta = 2 pi zeta; exact is 2 pi zeta /
+    # sqrt(1 - zeta^2), per full period.
     assert round(log_decrement(0.3), 4) == 1.9760
     assert round(2.0 * math.pi * 0.3, 4) == 1.8850
 

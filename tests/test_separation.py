@@ -15,7 +15,8 @@ CAR = vv.presets.passenger_quarter_car()
 
 def test_separation_limit_is_the_static_load_over_the_tire_deflection_frf():
     """Asserts Y_sep(f) = (ms + mu) g / (kt |H_td|) with H_td from the closed-form quarter-car transfer function
-    (refs control.md 4.1 and 5.1), to 1e-12."""
+    (Jazar & Marzbani 2024, eqs. 3.15-3.16 transformed; the wheel separates once the dynamic tire force reaches the
+    static load, ch. 14.2.2), to 1e-12."""
     f = np.geomspace(0.5, 30.0, 40)
     ms, mu, ks, cs, kt = CAR.ms, CAR.mu, CAR.ks, CAR.cs, CAR.kt
     s = 2j * np.pi * f

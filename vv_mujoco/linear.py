@@ -303,7 +303,8 @@ class LinearModel:
         return f
 
     def static_loads(self) -> dict:
-        """Static forces per corner [N]: ``tire_<corner>`` (road on tire) and ``spring_<corner>`` (suspension, compression).
+        """Static forces per corner [N]: ``tire_<corner>`` (road on tire) and ``spring_<corner>`` (suspension,
+        compression).
 
         For the 1/8 car the only element is the spring on the road, reported as ``tire``.
         """

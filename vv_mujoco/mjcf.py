@@ -29,8 +29,8 @@ Two tire modes (``tire=``):
 
 * ``"point"`` (default): the road element above acts at the contact point from the road height under it; MuJoCo
   collision is off, and the model runs inside ``mujoco.rollout``.
-* ``"contact"``: real MuJoCo collision with a height field, in the layout of ``shared/refs/mujoco.md`` ("Tire
-  contact against a height field"). Under each corner a light tread body (:data:`TREAD_MASS`, not part of ``mu``)
+* ``"contact"``: real MuJoCo collision with a height field, in the layout of ``docs/contact_tire.md`` (why and
+  what was measured). Under each corner a light tread body (:data:`TREAD_MASS`, not part of ``mu``)
   rides on its own vertical slide; the tire spring-damper acts between the wheel and the tread through a fixed
   tendon ``z_wheel - z_tread`` and the same unilateral actuator (it pushes only, so the wheel can fly while the tread
   stays on the road, held by a constant down-force, :data:`TREAD_ACCEL` times its mass). Its spring acts on the

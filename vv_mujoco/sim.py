@@ -2,7 +2,7 @@
 
 The vehicle does not translate in MuJoCo; the road moves under it (corner distances and tracks: see
 :mod:`vv_mujoco.roads.input`). The road element of each corner is fed the road height and rate at the middle of each
-step, ``t + dt/2``, which removes the half-step lag of a zero-order hold (see ``../shared/refs/mujoco.md``).
+step, ``t + dt/2``, which removes the half-step lag of a zero-order hold (measured in ``docs/road_feed.md``).
 """
 
 from __future__ import annotations

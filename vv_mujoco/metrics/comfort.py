@@ -212,7 +212,7 @@ def crest_factor(signal, fs: float, weighting: str | None = "k", *, skip: float 
     return float(np.max(np.abs(x)) / rms)
 
 
-# ISO 2631-1 Annex C.2.3 (public transport), refs/iso.md 2.2: (reaction, lower, upper) a_w or a_v [m/s^2]. The
+# ISO 2631-1:1997 Annex C.2.3 (public transport): (reaction, lower, upper) a_w or a_v [m/s^2]. The
 # ranges overlap in the standard; "extremely uncomfortable" is "greater than 2 m/s^2".
 COMFORT_REACTIONS = (
     ("not uncomfortable", 0.0, 0.315),

@@ -65,7 +65,7 @@ class Weighting:
 
 
 _INF, _NAN = math.inf, math.nan
-# ISO 2631-1:1997 Table A.1 / ISO 8041-1:2017 Table 3, as in refs/iso.md 2.1 (phonometry's _WEIGHTINGS table and
+# ISO 2631-1:1997 Table A.1 / ISO 8041-1:2017 Table 3 (phonometry's _WEIGHTINGS table and
 # Chrono's ChISO2631_1_Wk/Wd/Wf agree). Wb is the rail weighting of ISO 2631-4.
 WEIGHTINGS: dict[str, Weighting] = {
     w.name: w
@@ -134,7 +134,7 @@ def weighting_response(freq_hz, name: str = "k") -> np.ndarray:
 
     Notes
     -----
-    With s = j 2 pi f and w_i = 2 pi f_i (ISO 2631-1 Annex A, ISO 8041-1 Formulae 1-5; refs/iso.md 2.1):
+    With s = j 2 pi f and w_i = 2 pi f_i (ISO 2631-1:1997 Annex A, Formulae A.1-A.5; ISO 8041-1:2017 Formulae 1-5):
 
     .. math::
 

@@ -85,7 +85,7 @@ class CosineBump(_Bump):
 
     Notes
     -----
-    Smooth in height and slope; excitation frequency about v/L at speed v (iso.md section 1.5).
+    Smooth in height and slope; excitation frequency about v/L at speed v.
     """
 
     height: float
@@ -111,8 +111,8 @@ class HalfSineBump(_Bump):
 
     Notes
     -----
-    The slope jumps from 0 to ``pi h/L`` at the leading edge and from ``-pi h/L`` to 0 at the trailing edge
-    (iso.md section 1.5).
+    The slope jumps from 0 to ``pi h/L`` at the leading edge and from ``-pi h/L`` to 0 at the trailing edge, so the
+    road rate seen by a tire at speed v jumps by ``pi h v/L`` there.
     """
 
     height: float
@@ -145,8 +145,8 @@ class SpeedHump(_Bump):
     -----
     ITE traffic-calming humps are 12-14 ft long and 3-4 in high, with parabolic, circular or sinusoidal
     shapes; the default is the 3.5 in x 12 ft hump (85th-percentile crossing speed 19 mph)
-    (http://www.ite.org/traffic/hump.asp, via iso.md section 1.5). Use :class:`CosineBump` for the sinusoidal
-    shape.
+    (Institute of Transportation Engineers, http://www.ite.org/traffic/hump.asp). Use :class:`CosineBump` for the
+    sinusoidal shape.
     """
 
     height: float = 0.089
