@@ -13,7 +13,8 @@ from vv_mujoco.params import GRAVITY
 
 
 def _quarter_car_tf(qc, freqs_hz):
-    """Closed-form quarter-car transfer functions from road displacement (refs/control.md 4.1, with tire damping)."""
+    """Closed-form quarter-car transfer functions from road displacement: the Laplace transform of Jazar & Marzbani
+    (2024), eqs. 3.15-3.16 with u_a = 0, plus a tire damper ct in parallel with kt."""
     s = 2j * np.pi * np.asarray(freqs_hz)
     ms, mu, ks, cs, kt, ct = qc.ms, qc.mu, qc.ks, qc.cs, qc.kt, qc.ct
     body = ms * s**2 + cs * s + ks
@@ -105,7 +106,50 @@ def test_unbounded_acceleration_variance_is_refused():
     lm = vv.LinearModel(vv.presets.one_eighth_car())
     with pytest.raises(vv.ParameterError, match="unbounded"):
         lm.rms(vv.RoadPSD.iso8608("C"), 20.0)
-    assert np.isfinite(lm.rms(vv.RoadPSD.iso8608("C", n_min=0.011, n_max=2.83), 20.0)["body_accel"])
+
+
+def test_one_eighth_car_band_limited_rms_matches_quadrature_of_the_one_dof_closed_forms(one_eighth_car):
+    """Asserts the 1/8 car's body acceleration and travel RMS on a band-limited ISO road equal adaptive quadrature of
+    the one-DOF base-excitation closed forms against G(f) = Gd(f/v) / v, to 1e-5: absolute acceleration
+    -w^2 (k + i c w) / D and relative motion m w^2 / D per unit road, D = k - m w^2 + i c w (the book's
+    transmissibilities X/Y and Z/Y times the road)."""
+    c = one_eighth_car
+    road = vv.RoadPSD(256e-6, n_min=0.011, n_max=2.83)
+    v = 20.0
+    got = vv.LinearModel(c).rms(road, v, outputs=["body_accel", "suspension_travel"])
+
+    def closed(f):
+        w = 2 * np.pi * f
+        d = c.k - c.m * w**2 + 1j * c.c * w
+        return {"body_accel": -(w**2) * (c.k + 1j * c.c * w) / d, "suspension_travel": c.m * w**2 / d}
+
+    fn = np.sqrt(c.k / c.m) / (2 * np.pi)
+    for name in ("body_accel", "suspension_travel"):
+        density = lambda f: abs(closed(f)[name]) ** 2 * road.gd_n0 * (f / v / 0.1) ** -2 / v
+        variance, _ = quad(density, 0.011 * v, 2.83 * v, limit=500, points=[fn])
+        assert got[name] == pytest.approx(np.sqrt(variance), rel=1e-5), name
+
+
+def test_delayed_two_axle_rms_matches_quadrature_of_the_delayed_corner_frfs():
+    """Asserts the bicycle car's RMS on a band-limited road, the rear wheel seeing the front road tau = (a1 + a2)/v
+    later, equals adaptive quadrature of |H_front + H_rear exp(-i 2 pi f tau)|^2 G(f) built here from the one-corner
+    FRFs, to 1e-5 (this checks the delay and the cross-spectrum of the random-response integral)."""
+    car = vv.presets.jazar_bicycle_car()
+    lm = vv.LinearModel(car)
+    road = vv.RoadPSD(256e-6, n_min=0.011, n_max=2.83)
+    v = 20.0
+    tau = (car.a1 + car.a2) / v
+    outputs = ["body_accel", "pitch_accel", "suspension_travel_rear", "tire_force_front"]
+    got = lm.rms(road, v, outputs=outputs)
+    modes = list(lm.natural_frequencies())
+    for name in outputs:
+        def density(f):
+            delay = np.exp(-2j * np.pi * f * tau)
+            h = lm.frf([f], name, corner="front")[0] + lm.frf([f], name, corner="rear")[0] * delay
+            return abs(h) ** 2 * road.gd_n0 * (f / v / 0.1) ** -2 / v
+
+        variance, _ = quad(density, 0.011 * v, 2.83 * v, limit=1000, points=modes)
+        assert got[name] == pytest.approx(np.sqrt(variance), rel=1e-5), name
 
 
 def test_state_space_reproduces_the_frf(quarter_car):

@@ -1,6 +1,7 @@
 """Parameter objects: validation with clear errors, presets, and the generic layout."""
 
 import math
+import re
 
 import pytest
 from hypothesis import given, settings
@@ -66,10 +67,48 @@ def test_parameters_are_frozen_floats():
         qc.ms = 1.0
 
 
+# A citation: an author (or body) with a year, "Author (1992)" or "Author et al. 1986"; a web address; or a standard.
+_CITATION = re.compile(r"[A-Z][A-Za-z&.-]*(?: [a-z&.]+| [A-Z][A-Za-z&.-]*)*,? \(?(?:19|20)\d\d\b"
+                       r"|https?://[\w.-]+\.\w+|\b(?:ASTM|ISO|SAE) [A-Z]?\d+")
+
+# The source each preset names, typed in from its provenance.
+PRESET_SOURCES = {
+    "passenger_quarter_car": ("Gillespie (1992)", "Wong (2008)"),
+    "mathworks_quarter_car": ("https://www.mathworks.com/help/robust/examples/",),
+    "bus_quarter_car": ("https://ctms.engin.umich.edu",),
+    "golden_car": ("Sayers et al. 1986", "ASTM E1926"),
+    "one_eighth_car": ("Gillespie 1992", "Wong 2008"),
+    "jazar_full_car": ("Jazar", "2017", "Example 508"),
+    "jazar_bicycle_car": ("Jazar 2017, Example 508",),
+    "jazar_half_car": ("Jazar 2017, Example 508",),
+}
+
+
+def test_every_preset_has_a_typed_in_source():
+    """Asserts that the source table covers exactly the presets (a new preset needs its source here)."""
+    assert set(PRESET_SOURCES) == set(vv.presets.__all__)
+
+
 @pytest.mark.parametrize("name", vv.presets.__all__)
-def test_presets_are_valid_and_documented(name):
-    """Asserts that every preset builds a valid vehicle and cites its source in the docstring."""
+def test_presets_are_valid_and_cite_their_source(name):
+    """Asserts that every preset builds a valid vehicle and that its docstring cites its source: an author-year, a
+    web address or a standard, and the source typed in for it in PRESET_SOURCES."""
     factory = getattr(vv.presets, name)
-    vehicle = factory()
-    assert vehicle.layout().corners
-    assert factory.__doc__ and len(factory.__doc__) > 40
+    assert factory().layout().corners
+    doc = " ".join((factory.__doc__ or "").split())
+    assert _CITATION.search(doc), f"{name} cites no author-year, web address or standard"
+    for source in PRESET_SOURCES[name]:
+        assert source in doc, f"{name} does not name its source {source!r}"
+
+
+@pytest.mark.parametrize("doc, cites", [
+    ("A typical passenger car with soft springs and a stiff tire.", False),
+    ("The quarter car of the project's calibration notes, 375 kg on 20 kN/m.", False),
+    ("Inside the ranges of Gillespie (1992) for passenger cars.", True),
+    ("The Golden Car (Sayers et al. 1986).", True),
+    ("MathWorks example, https://www.mathworks.com/help/robust/examples/x.html.", True),
+    ("The IRI reference quarter car of ASTM E1926.", True),
+])
+def test_citation_pattern_tells_a_source_from_a_description(doc, cites):
+    """Asserts that the citation check refuses descriptions without a source and accepts the three citation forms."""
+    assert bool(_CITATION.search(doc)) is cites
