@@ -138,6 +138,13 @@ class Layout:
         return tuple(self.dofs) + tuple(element("wheel", c.name) for c in self.corners if c.has_wheel)
 
     @property
+    def setbacks(self) -> tuple[float, ...]:
+        """Distance of every corner behind the front corners, ``x_front - x`` [m], in layout order: a corner meets
+        the road the front corners saw once the car has moved on by its setback."""
+        front = max(c.x for c in self.corners)
+        return tuple(front - c.x for c in self.corners)
+
+    @property
     def tracks(self) -> tuple[int, ...]:
         """The road track of every corner (:attr:`CornerLayout.track`), in layout order."""
         return tuple(c.track for c in self.corners)

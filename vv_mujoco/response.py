@@ -96,8 +96,7 @@ class RoadSystem:
 def delays(layout, speed: float) -> np.ndarray:
     """Time [s] after which each corner of ``layout`` meets the road the front corners see at t = 0:
     ``(x_front - x) / v`` at speed ``v`` [m/s]."""
-    x = np.array([c.x for c in layout.corners])
-    return (x.max() - x) / speed
+    return np.array(layout.setbacks) / speed
 
 
 def lyapunov_valid(road, layout, speed: float, tracks) -> bool:

@@ -63,8 +63,7 @@ def as_speed(speed) -> Speed:
 def distances(layout, speed, t) -> np.ndarray:
     """Road distance [m] under every corner of ``layout`` at times ``t`` [s]: ``S(t) - (x_front - x_j)``, (nt, nc)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
-    x = np.array([c.x for c in layout.corners])
-    return as_speed(speed).distance(t)[:, None] - (x.max() - x)[None, :]
+    return as_speed(speed).distance(t)[:, None] - np.array(layout.setbacks)[None, :]
 
 
 class RoadInput:
