@@ -11,13 +11,15 @@ Use it as ``import vv_mujoco as vv``:
   :class:`SemiActiveDamper`, :class:`MRDamper`);
 * roads in :mod:`vv_mujoco.roads` (:class:`RoadPSD`, :class:`Profile`, events);
 * ride metrics (ISO 2631-1 weightings, a_w, VDV, ...) in :mod:`vv_mujoco.metrics` and controllers (passive,
-  skyhook, groundhook, hybrid, LQR) in :mod:`vv_mujoco.control`;
+  skyhook, groundhook, hybrid, LQR) in :mod:`vv_mujoco.control`; the random-road response of a linear system,
+  shared by :meth:`LinearModel.rms` and the LQR's expected cost, in :mod:`vv_mujoco.response`;
 * the MuJoCo side: :func:`build_model` and :class:`Simulator` (runs, batched rollouts, MuJoCo's own eigenvalues),
-  and tire-road separation maps in :mod:`vv_mujoco.separation`.
+  and tire-road separation maps in :mod:`vv_mujoco.separation`;
+* every figure (matplotlib, the ``plot`` extra) in :mod:`vv_mujoco.plots`.
 
-The analytic modules (params, elements, linear, sdof, roads, metrics, control) never import MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily,
-on first use of :func:`build_model` or :class:`Simulator`. Units are SI; the sign convention is written once in
-:mod:`vv_mujoco.params`.
+The analytic modules (params, elements, linear, response, sdof, roads, metrics, control) never import MuJoCo;
+``import vv_mujoco`` loads MuJoCo lazily, on first use of :func:`build_model` or :class:`Simulator`. Units are SI;
+the sign convention and the corner names are written once in :mod:`vv_mujoco.params`.
 """
 
 from . import control, elements, metrics, presets, roads, sdof
