@@ -2,7 +2,7 @@
 
 References are typed in here with their source; none is computed by the module under test. The analog weighting
 formula used as a dense reference (``_iso_formula``) is written out again below, in ISO's ratio form, from
-ISO 2631-1:1997 Annex A (Formulae A.1-A.5; identical to ISO 8041-1:2017 Formulae 1-5).
+ISO 2631-1:1997 Annex A (identical to ISO 8041-1:2017 Formulae 1-5).
 """
 
 from __future__ import annotations

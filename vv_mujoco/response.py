@@ -22,8 +22,9 @@ the road), where a rigid lift of the whole car is no motion at all and the road 
   ``A P + P A^T + q b b^T = 0`` with ``b = B_v 1`` gives ``E[y^2] = C P C^T``. Valid for no band limits and every
   corner on one undelayed road (:func:`lyapunov_valid`).
 
-References: ISO 8608:2016 (the displacement PSD ``Gd(n) = Gd(n0) (n/n0)^-w``, n0 = 0.1 cycle/m, w = 2); Jazar &
-Marzbani (2024), ch. 9 (random road excitation of vehicle models).
+References: ISO 8608:2016 (the fitted displacement PSD ``Gd(n) = Gd(n0) (n/n0)^-w``, n0 = 0.1 cycle/m, w = 2,
+whose slope PSD ``(2 pi n)^2 Gd(n)`` is then flat); Hrovat (1997), Automatica 33(10):1781-1817 (the road velocity as
+white noise driving a linear suspension model).
 """
 
 from __future__ import annotations

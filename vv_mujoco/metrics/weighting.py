@@ -2,8 +2,8 @@
 
 * :data:`WEIGHTINGS` (:class:`Weighting`): the weighting parameters of ISO 2631-1:1997 Annex A, Table A.1 (identical
   to ISO 8041-1:2017 Table 3); Wb is the rail weighting of ISO 2631-4.
-* :func:`weighting_response`, :func:`weighting_magnitude`: the analog transfer function (ISO 2631-1 Annex A,
-  Formulae A.1-A.5; ISO 8041-1 Formulae 1-5).
+* :func:`weighting_response`, :func:`weighting_magnitude`: the analog transfer function (ISO 2631-1 Annex A;
+  ISO 8041-1 Formulae 1-5).
 * :func:`weighting_sos`: the digital filter for a sampling rate fs >= 250 Hz, as second-order sections;
   :func:`weighted` filters a record with it, and :class:`ChunkFilter` steps it a block of samples at a time (the
   Gymnasium environments run it at the physics rate).
@@ -31,8 +31,8 @@ __all__ = ["MIN_FILTER_FS", "WEIGHTINGS", "ChunkFilter", "Weighting", "sampling_
            "weighting_magnitude", "weighting_response", "weighting_sos"]
 
 MIN_FILTER_FS = 250.0
-"""Lowest sampling rate [Hz] of the digital weighting filters (the lower limit ISO 8041-1 instruments and the
-reference implementations of the filters use)."""
+"""Lowest sampling rate [Hz] of the digital weighting filters (their error against the analog weighting at this
+rate is stated in :func:`weighting_sos`)."""
 _Q_BAND = 1.0 / math.sqrt(2.0)  # Q1 = Q2 of the band-limiting high- and low-pass
 _FIT_POINTS = 600  # frequencies of the least-squares fit of the digital filter's zeros
 _FIT_OUT_OF_BAND = 0.01  # relative fit weight above the band-limiting corner f2
@@ -134,7 +134,7 @@ def weighting_response(freq_hz, name: str = "k") -> np.ndarray:
 
     Notes
     -----
-    With s = j 2 pi f and w_i = 2 pi f_i (ISO 2631-1:1997 Annex A, Formulae A.1-A.5; ISO 8041-1:2017 Formulae 1-5):
+    With s = j 2 pi f and w_i = 2 pi f_i (ISO 2631-1:1997 Annex A; ISO 8041-1:2017 Formulae 1-5):
 
     .. math::
 

@@ -5,8 +5,8 @@ Distances in [m], spatial frequency ``n`` in [cycle/m], displacement PSDs in [m^
 
 References
 ----------
-ISO 8608:2016, *Mechanical vibration - Road surface profiles - Reporting of measured data*: clause 5 (the PSD fit
-``Gd(n) = Gd(n0) (n/n0)^-w`` with n0 = 0.1 cycle/m and w = 2) and Annex C (the road classes, Table C.2).
+ISO 8608:2016, *Mechanical vibration - Road surface profiles - Reporting of measured data*: the fitted PSD
+``Gd(n) = Gd(n0) (n/n0)^-w`` with n0 = 0.1 cycle/m and w = 2, and the road classes of Annex C, Table C.2.
 Kamash, K. M. A. & Robson, J. D. (1978), "The application of isotropy in road surface modelling",
 J. Sound Vib. 57(1), 89-100.
 """
