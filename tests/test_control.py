@@ -42,7 +42,9 @@ def steady_amplitude(t, y, freq_hz, periods):
 
 
 def textbook_quarter_car(car, w_travel, w_tire, w_u):
-    """Hrovat's quarter-car LQR (refs/control.md 6.2) on x = [zs - zu, zs', zu - zr, zu'], solved here."""
+    """Hrovat's quarter-car LQR (Hrovat 1997, Automatica 33(10):1781-1817) on the textbook state
+    x = [zs - zu, zs', zu - zr, zu'] of Jazar & Marzbani (2024), eqs. 3.15-3.16, with the white road rate as the
+    disturbance, solved here."""
     ms, mu, ks, c, kt = car.ms, car.mu, car.ks, car.cs, car.kt
     A = np.array([[0, 1, 0, -1], [-ks / ms, -c / ms, 0, c / ms], [0, 0, 0, 1], [ks / mu, c / mu, -kt / mu, -c / mu]])
     Bu = np.array([[0], [1 / ms], [0], [-1 / mu]])
@@ -184,9 +186,11 @@ def test_full_car_lqr_is_stabilizing_with_the_optimal_warp_feedforward():
     nx, nc, alpha = lqr.A.shape[0], lqr.nc, 1e-6
     AX = scipy.linalg.block_diag(lqr.A - alpha * np.eye(nx), -alpha * np.eye(nc))
     BX = np.vstack([lqr.B, np.zeros((nc, nc))])
-    CX = np.hstack([lqr._Cy, lqr._Ey])
-    PX = scipy.linalg.solve_continuous_are(AX, BX, CX.T @ lqr._W @ CX, lqr.R, s=CX.T @ lqr._W @ lqr._Dy)
-    KX = np.linalg.solve(lqr.R, BX.T @ PX + (CX.T @ lqr._W @ lqr._Dy).T)
+    design = lqr.design  # outputs y = C xi + D_u u + D_r r of the weighted terms
+    W = np.diag([lqr.term_weights[n] for n in design.outputs])
+    CX = np.hstack([design.C, design.Dr])
+    PX = scipy.linalg.solve_continuous_are(AX, BX, CX.T @ W @ CX, lqr.R, s=CX.T @ W @ design.Du)
+    KX = np.linalg.solve(lqr.R, BX.T @ PX + (CX.T @ W @ design.Du).T)
     np.testing.assert_allclose(KX[:, nx:], lqr.road_gain, atol=1e-4 * np.abs(lqr.road_gain).max())
     np.testing.assert_allclose(KX[:, :nx], lqr.gain, atol=1e-4 * np.abs(lqr.gain).max())
     for tracks in ("identical", 0.5):

@@ -2,7 +2,7 @@
 
 References are typed in here with their source; none is computed by the module under test. The analog weighting
 formula used as a dense reference (``_iso_formula``) is written out again below, in ISO's ratio form, from
-ISO 2631-1 Annex A / ISO 8041-1 Formulae 1-5 as quoted in refs/iso.md 2.1.
+ISO 2631-1:1997 Annex A (identical to ISO 8041-1:2017 Formulae 1-5).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import pytest
 import scipy.signal
 
 from vv_mujoco._checks import ParameterError
+from vv_mujoco.metrics.weighting import ChunkFilter
 from vv_mujoco.metrics import (
     COMFORT_MULTIPLIERS,
     HEALTH_MULTIPLIERS,
@@ -77,14 +78,15 @@ ISO2631_TABLE3_WK = {
     5.0: 1039, 6.3: 1054, 8.0: 1036, 10.0: 988, 12.5: 902, 16.0: 768, 20.0: 636, 25.0: 513, 31.5: 405, 40.0: 314,
     50.0: 246, 63.0: 186, 80.0: 132,
 }
-# refs/iso.md 2.1 "Weighting factors": listed under nominal labels but computed at the exact centres 10^(n/10)
-# (n in the key); 3 significant figures.
-ISO_MD = {
+# Weighting factors of the ISO 2631-1 Annex A formulae, evaluated independently of the package at the exact
+# one-third-octave centres 10^(n/10) Hz (n in the key), 3 significant figures (they agree with the ISO 8041-1
+# Annex B values listed under the nominal labels, e.g. 1.054 for Wk at 6.3 Hz).
+EXACT_CENTRE_FACTORS = {
     "k": {-3: 0.419, 0: 0.482, 3: 0.531, 6: 0.965, 7: 1.039, 8: 1.054, 9: 1.037, 10: 0.988, 11: 0.899, 12: 0.774,
           13: 0.637, 15: 0.403, 17: 0.245, 19: 0.134},
     "d": {-3: 0.854, 0: 1.011, 1: 1.007, 3: 0.891, 6: 0.514, 9: 0.255, 12: 0.127},
 }
-# ISO 2631-1 Annex A parameters (refs/iso.md 2.1 table): f1, f2, f3, f4, Q4, f5, Q5, f6, Q6, K; inf collapses a stage.
+# ISO 2631-1 Table A.1 parameters: f1, f2, f3, f4, Q4, f5, Q5, f6, Q6, K; inf collapses a stage.
 INF = math.inf
 ISO_PARAMETERS = {
     "k": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0),
@@ -94,7 +96,7 @@ ISO_PARAMETERS = {
 
 
 def _iso_formula(f, name):
-    """|H| written out from ISO 2631-1 Annex A (refs/iso.md 2.1), stage by stage in the standard's own form."""
+    """|H| written out from ISO 2631-1 Annex A, stage by stage in the standard's own form."""
     f1, f2, f3, f4, q4, f5, q5, f6, q6, k = ISO_PARAMETERS[name]
     s = 2j * np.pi * np.asarray(f, dtype=float)
 
@@ -146,9 +148,9 @@ def test_wk_matches_iso2631_table3_at_nominal_frequencies():
 
 
 @pytest.mark.parametrize("name", ["k", "d"])
-def test_weighting_magnitude_matches_refs_values_at_exact_centres(name):
-    """Asserts that |W| equals the factors listed in refs/iso.md within 0.5 % at 10^(n/10) Hz."""
-    for n, factor in ISO_MD[name].items():
+def test_weighting_magnitude_matches_factors_at_exact_centres(name):
+    """Asserts that |W| equals the independently evaluated factors within 0.5 % at 10^(n/10) Hz."""
+    for n, factor in EXACT_CENTRE_FACTORS[name].items():
         assert weighting_magnitude(_centre(n), name) == pytest.approx(factor, rel=0.005), n
 
 
@@ -208,6 +210,23 @@ def test_weighted_filters_each_column_of_a_2d_signal():
     both = weighted(x, fs, "k")
     assert np.allclose(both[:, 0], weighted(x[:, 0], fs, "k"))
     assert np.allclose(both[:, 1], weighted(x[:, 1], fs, "k"))
+
+
+@pytest.mark.parametrize("steps", [1, 10, 16])
+def test_chunk_filter_steps_like_sosfilt_from_rest(steps):
+    """Asserts that ChunkFilter, advanced ``steps`` samples per matrix product, gives scipy.signal.sosfilt's output
+    of the same Wk filter from rest, to 1e-10 of the output scale (the block matrix holds powers of the filter's
+    state matrix, whose rounding reaches a few 1e-12)."""
+    sos = weighting_sos(4000.0, "k")
+    chunk = ChunkFilter(sos, steps)
+    u = np.random.default_rng(3).standard_normal(160 * steps)
+    state, out = np.zeros(chunk.order), []
+    for block in u.reshape(-1, steps):
+        y = chunk.matrix @ np.concatenate([block, state])
+        out.append(y[:steps])
+        state = y[steps:]
+    expected = scipy.signal.sosfilt(sos, u)
+    np.testing.assert_allclose(np.concatenate(out), expected, rtol=0, atol=1e-10 * np.abs(expected).max())
 
 
 # --- comfort metrics -------------------------------------------------------------------------------------------------
@@ -287,7 +306,7 @@ def test_vector_sum_uses_axis_multipliers():
     assert a_v(0.3, 0.4, 1.2, k=HEALTH_MULTIPLIERS) == pytest.approx(math.sqrt(0.42**2 + 0.56**2 + 1.2**2), rel=1e-12)
 
 
-# ISO 2631-1 Annex C.2.3 (refs/iso.md 2.2), typed in: the standard's overlapping ranges [m/s^2].
+# ISO 2631-1:1997 Annex C.2.3, typed in: the standard's overlapping ranges [m/s^2].
 ANNEX_C = [("not uncomfortable", None, 0.315), ("a little uncomfortable", 0.315, 0.63),
            ("fairly uncomfortable", 0.5, 1.0), ("uncomfortable", 0.8, 1.6), ("very uncomfortable", 1.25, 2.5),
            ("extremely uncomfortable", 2.0, None)]
@@ -456,12 +475,12 @@ SIGNAL = _sine(5.0, 1.0, 1000.0, 2.0)
 BAD_INPUT = [
     (lambda: weighting_magnitude(1.0, "x"), "weighting must be one of ['b', 'c', 'd', 'e', 'f', 'j', 'k']"),
     (lambda: weighting_sos(1000.0, "w"), "weighting must be one of"),
-    (lambda: weighting_magnitude(0.0, "k"), "freq_hz must be a non-empty array of finite numbers > 0 Hz"),
+    (lambda: weighting_magnitude(0.0, "k"), "freq_hz must be a finite number > 0 Hz, got 0.0"),
     (lambda: weighting_sos(200.0, "k"), "fs must be a finite number >= 250 Hz for the digital weighting filters, got 200"),
     (lambda: weighting_sos(math.nan, "k"), "fs must be a finite number > 0 Hz"),
     (lambda: a_w(SIGNAL, 200.0), "fs must be a finite number >= 250 Hz"),
-    (lambda: a_w([0.1, math.nan, 0.2], 1000.0), "signal must contain only finite values [m/s^2], got nan at index 1"),
-    (lambda: vdv([], 1000.0, None), "signal must be a non-empty 1-D array of finite values [m/s^2], got shape (0,)"),
+    (lambda: a_w([0.1, math.nan, 0.2], 1000.0), "signal[1] must be a finite number m/s^2, got nan"),
+    (lambda: vdv([], 1000.0, None), "signal must be a non-empty 1-D array of finite numbers m/s^2, got shape (0,)"),
     (lambda: a_w(np.ones((3, 3)), 1000.0), "signal must be a non-empty 1-D array"),
     (lambda: weighted("abc", 1000.0), "signal must be a non-empty 1-D or 2-D array"),
     (lambda: a_w(SIGNAL, 1000.0, skip=5.0), "skip must be >= 0 s and shorter than the record (2 s), got 5.0"),

@@ -68,6 +68,7 @@ def validate_command(args) -> int:
 def demo_command(args) -> int:
     """A quarter car over a random ISO class C road: the validation table, the RMS responses and a figure."""
     import vv_mujoco as vv
+    from . import plots
     from .validate import check_frf, validation_rows
 
     plot = writable_path("--plot", args.plot)
@@ -91,34 +92,10 @@ def demo_command(args) -> int:
     print("  analytic: LinearModel.rms over the same band as the synthesized profile; (all n): over the whole ISO\n"
           "  spectrum, which adds the road's power outside the band (most of it short waves, above the wheel hop)")
     frf = check_frf(car, np.geomspace(0.5, 20, 15))
-    _save(plot, lambda: _demo_figure(lm, trajectory, frf, args))
+    _save(plot, lambda: plots.plot_model_check(lm, trajectory, frf, title=f"ISO 8608 class C road at "
+                                                                          f"{args.speed:g} m/s, {args.seconds:g} s"))
     print(f"demo took {time.perf_counter() - start:.1f} s")
     return 0 if ok else 1
-
-
-def _demo_figure(lm, trajectory, frf, args):
-    """The demo's figure: the body acceleration of the whole run, and |FRF| of body acceleration, suspension
-    travel and tire force per metre of road, analytic curve (dense) and MuJoCo sine dwells."""
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
-    ax_t = axes[0, 0]
-    ax_t.plot(trajectory.t, trajectory.body_accel, lw=0.4)
-    ax_t.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$]",
-             title=f"ISO 8608 class C road at {args.speed:g} m/s, {args.seconds:g} s")
-    dense = np.geomspace(0.3, 30.0, 600)
-    panels = (("body_accel", "|body acceleration / road| [(m/s$^2$)/m]", axes[0, 1]),
-              ("suspension_travel", "|suspension travel / road| [m/m]", axes[1, 0]),
-              ("tire_force", "|dynamic tire force / road| [N/m]", axes[1, 1]))
-    for name, label, ax in panels:
-        ax.loglog(dense, np.abs(lm.frf(dense, name, speed=10.0)), "-", lw=1.2, label="analytic twin")
-        ax.loglog(frf["freqs_hz"], np.abs(frf["simulated"][name]), "o", ms=4, mfc="none",
-                  label="MuJoCo sine dwells")
-        ax.set(xlabel="road frequency [Hz]", ylabel=label)
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8, loc="lower center")
-    fig.suptitle("passenger quarter car: MuJoCo against the analytic twin")
-    return ax_t
 
 
 def _metric_line(key: str, value) -> str:
@@ -189,7 +166,8 @@ def rollout_command(args) -> int:
 
 def separation_command(args) -> int:
     """Simulate the separation map of a preset and plot it with the analytic limit Y_sep(f)."""
-    from .separation import plot_separation_map, separation_map
+    from .plots import plot_separation_map
+    from .separation import separation_map
 
     plot = writable_path("--plot", args.plot)
     car = getattr(presets, args.model)()
@@ -212,7 +190,8 @@ def separation_command(args) -> int:
 def hysteresis_command(args) -> int:
     """Force-deflection loops of a damper law; prints the energy dissipated per cycle (book eq. 4.13)."""
     import vv_mujoco as vv
-    from .elements import hysteresis_loop, loop_energy, plot_hysteresis
+    from .elements import hysteresis_loop, loop_energy
+    from .plots import plot_hysteresis
 
     plot = writable_path("--plot", args.plot)
     mr = None if args.mr_alpha <= 0 else vv.MRDamper(args.mr_alpha, args.mr_i_max)
@@ -231,18 +210,14 @@ def hysteresis_command(args) -> int:
 
 
 def _save(path, draw) -> None:
-    """Draw with matplotlib (Agg) and save to ``path``."""
-    try:
-        import matplotlib
+    """Draw a figure of :mod:`vv_mujoco.plots` and write it to ``path``."""
+    from . import plots
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+    try:
+        ax = draw()
     except ImportError as error:
-        raise ParameterError("the plot needs matplotlib: pip install 'vv_mujoco[plot]'") from error
-    ax = draw()
-    ax.figure.tight_layout()
-    ax.figure.savefig(path, dpi=110)
-    plt.close(ax.figure)
+        raise ParameterError(str(error)) from None
+    plots.save(ax, path)
     print(f"plot written to {path}")
 
 

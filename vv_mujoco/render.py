@@ -21,8 +21,9 @@ import numpy as np
 
 from ._checks import ParameterError, positive
 from ._gl import HEADLESS_PACKAGES, RenderError
-from ._road_input import RoadInput, distances
-from .mjcf import build_model, element
+from .mjcf import build_model
+from .params import element
+from .roads.input import RoadInput, distances
 from .roads import Profile, sampled
 
 __all__ = ["RoadScene", "RenderError", "render_frames", "write_video", "read_video"]

@@ -12,7 +12,7 @@ import numpy as np
 
 from scipy.integrate import cumulative_simpson
 
-from ._checks import ParameterError, positive
+from .._checks import ParameterError, positive
 
 __all__ = ["RoadInput", "Speed", "as_speed", "distances"]
 
@@ -63,8 +63,7 @@ def as_speed(speed) -> Speed:
 def distances(layout, speed, t) -> np.ndarray:
     """Road distance [m] under every corner of ``layout`` at times ``t`` [s]: ``S(t) - (x_front - x_j)``, (nt, nc)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
-    x = np.array([c.x for c in layout.corners])
-    return as_speed(speed).distance(t)[:, None] - (x.max() - x)[None, :]
+    return as_speed(speed).distance(t)[:, None] - np.array(layout.setbacks)[None, :]
 
 
 class RoadInput:
@@ -110,6 +109,6 @@ class RoadInput:
         v = as_speed(speed)(t)
         z, rate = np.empty_like(s), np.empty_like(s)
         for j, c in enumerate(layout.corners):
-            z[:, j], slope = self.sample(1 if c.y < 0 else 0, s[:, j])
+            z[:, j], slope = self.sample(c.track, s[:, j])
             rate[:, j] = v * slope
         return z, rate
