@@ -8,10 +8,11 @@ are recorded beside them. Results go to ``results/benchmark.json`` (or ``--out``
 
 Environment section (``envs``): ``gymnasium.utils.performance.benchmark_step`` on ``gymnasium.make(id)`` (wrappers,
 ``action_space.sample()`` and resets included) for the quarter and full car active envs at 100 Hz control with
-1 kHz physics, beside a bare loop of the same compiled model at the same frame skip (``mj_step`` with the tire
-controls written every physics step, and ``mj_step(m, d, nstep=10)`` without them), and the two ways to advance one
-control period that the environment could use (a persistent ``mujoco.rollout.Rollout`` call vs a Python loop of
-ctrl writes and ``mj_step``).
+1 kHz physics, beside bare loops of the same compiled model at the same frame skip (``mj_step(m, d, nstep=10)``,
+``mj_step`` with the tire controls written every physics step, and one ``mujoco.rollout`` call per control period).
+Vector section (``vector_envs``): the native vector env of 16 cars (``vv_mujoco.make_vec``, zero actions, resets
+included) against one batched ``mujoco.rollout`` of the same 16 models over the same steps, and against the single
+env.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def bare_loop(sim: vv.Simulator, nstep: int) -> float:
     """Seconds for a plain Python loop writing the tire controls and calling mj_step ``nstep`` times."""
     m = sim.model
     d = mujoco.MjData(m)
-    ctrl = sim.plant.tire_controls(*sim.road_inputs(sim.plant, sim.road, nstep))
+    ctrl = sim.plant.tire_controls(*sim.road_inputs(sim.road, nstep))
 
     def run():
         mujoco.mj_setState(m, d, sim.plant.initial_state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -90,16 +91,15 @@ def _per_second(fn, count: int, repeats: int = 3) -> float:
 def bench_env(env_id: str, seconds: float) -> dict:
     """Env steps/s of one registered environment and of bare loops of the same model at the same frame skip."""
     import gymnasium as gym
-    import mujoco.rollout
     from gymnasium.utils.performance import benchmark_step
 
     env = gym.make(env_id)
     base = env.unwrapped
     m, fs = base.model, base.frame_skip
     env.reset(seed=0)
-    ctrl = base._ctrl[0].copy()
+    ctrl = base.cars.control[0].copy()
     nctl = base.max_episode_steps
-    initial = base._p.plant.initial_state
+    initial = base.plant.initial_state
     d = mujoco.MjData(m)
     state = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -115,70 +115,93 @@ def bench_env(env_id: str, seconds: float) -> dict:
             mujoco.mj_step(m, d, fs)
 
     roll = mujoco.rollout.Rollout(nthread=0)
-    states = np.empty((1, nctl * fs, initial.size))
-    sensors = np.empty((1, nctl * fs, m.nsensordata))
-    ctrl3 = ctrl[None].copy()
+    states = np.empty((1, fs, initial.size))
+    sensors = np.empty((1, fs, m.nsensordata))
     x0 = initial[None].copy()
-    spec = mujoco.mjtState.mjSTATE_CTRL.value
+    chunk = np.ascontiguousarray(ctrl[None, :fs])
 
     def rollout_per_period():
-        for k in range(nctl):
-            a, b = k * fs, (k + 1) * fs
-            roll.rollout_.rollout([m], [d], fs, spec, x0 if k == 0 else states[:, a - 1], None, ctrl3[:, a:b],
-                                  states[:, a:b], sensors[:, a:b], None)
+        for _ in range(nctl):
+            roll.rollout([m], [d], x0, chunk, skip_checks=True, nstep=fs, state=states, sensordata=sensors)
 
-    def python_loop_per_period():
-        mujoco.mj_setState(m, d, initial, state)
-        c = d.ctrl
-        for k in range(nctl):
-            for j in range(k * fs, (k + 1) * fs):
-                c[:] = ctrl3[0, j]
-                mujoco.mj_step(m, d)
-                sensors[0, j] = d.sensordata
-
-    sample_box = gym.spaces.Box(-1.0, 1.0, env.action_space.shape, np.float32)
-    sample_box.seed(0)
-    env.action_space.seed(0)
-    n = 20000
-    box_us = _best_of(lambda: [sample_box.sample() for _ in range(n)]) / n * 1e6
-    fast_us = _best_of(lambda: [env.action_space.sample() for _ in range(n)]) / n * 1e6
     wrapped = benchmark_step(env, target_duration=seconds, seed=0)
     unwrapped_env = gym.make(env_id).unwrapped
     raw = benchmark_step(unwrapped_env, target_duration=seconds, seed=0)
-    action = np.zeros(env.action_space.shape, np.float32)
-
-    def fixed_action_steps():
-        unwrapped_env.reset(seed=1)
-        for _ in range(nctl):
-            unwrapped_env.step(action)
-
+    bare_nstep = _per_second(loop_nstep, nctl)
     return {
         "env_id": env_id, "frame_skip": fs, "physics_timestep_s": float(m.opt.timestep), "control_hz": 1.0 / base.dt,
         "benchmark_step_env_steps_per_s": wrapped,
         "benchmark_step_unwrapped_env_steps_per_s": raw,
-        "unwrapped_fixed_action_env_steps_per_s": _per_second(fixed_action_steps, nctl),
         "bare_mj_step_loop_with_ctrl_env_steps_per_s": _per_second(loop_with_ctrl, nctl),
-        "bare_mj_step_nstep_env_steps_per_s": _per_second(loop_nstep, nctl),
-        "advance_by_rollout_env_steps_per_s": _per_second(rollout_per_period, nctl),
-        "advance_by_python_loop_env_steps_per_s": _per_second(python_loop_per_period, nctl),
-        "env_vs_bare_loop_with_ctrl": wrapped / _per_second(loop_with_ctrl, nctl),
-        "gymnasium_box_sample_us": box_us, "env_action_space_sample_us": fast_us,
+        "bare_mj_step_nstep_env_steps_per_s": bare_nstep,
+        "rollout_per_control_period_env_steps_per_s": _per_second(rollout_per_period, nctl),
+        "env_vs_bare_mj_step_nstep": wrapped / bare_nstep,
     }
 
 
-def bench_envs(seconds: float) -> list:
-    return [bench_env(env_id, seconds) for env_id in ("vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0")]
+def bench_vector(env_id: str, num_envs: int, seconds: float) -> dict:
+    """Aggregate env steps/s of the native vector env of ``num_envs`` cars, against one batched ``mujoco.rollout``
+    of the same models over the same steps (the cars' whole episodes in one call) and against the single env."""
+    import gymnasium as gym
+
+    envs = vv.make_vec(env_id, num_envs=num_envs)
+    envs.reset(seed=0)
+    cars = envs.cars
+    nctl, fs = cars.nctl, cars.fs
+    actions = np.zeros(envs.action_space.shape, np.float32)
+
+    def vector_steps():
+        envs.reset(seed=0)
+        for _ in range(nctl - 1):
+            envs.step(actions)
+
+    plant = cars.plants[0]
+    control = cars.control.copy()
+    start = np.stack([plant.initial_state] * num_envs)
+    states = np.empty((num_envs, cars.nstep, plant.initial_state.size))
+    sensors = np.empty((num_envs, cars.nstep, plant.model.nsensordata))
+    roll = mujoco.rollout.Rollout(nthread=cars.stepper.nthread)
+    datas = [mujoco.MjData(plant.model) for _ in range(max(1, cars.stepper.nthread))]
+
+    def bare_batched():
+        roll.rollout([plant.model] * num_envs, datas, start, control, skip_checks=True, nstep=cars.nstep,
+                     state=states, sensordata=sensors)
+
+    single = gym.make(env_id).unwrapped
+    single_actions = np.zeros(single.action_space.shape, np.float32)
+
+    def single_steps():
+        single.reset(seed=0)
+        for _ in range(nctl - 1):
+            single.step(single_actions)
+
+    vector = _per_second(vector_steps, num_envs * (nctl - 1), repeats=2)
+    bare = _per_second(bare_batched, num_envs * nctl, repeats=2)
+    one = _per_second(single_steps, nctl - 1, repeats=2)
+    envs.close()
+    return {"env_id": env_id, "num_envs": num_envs, "nthread": cars.stepper.nthread,
+            "vector_env_steps_per_s": vector, "bare_batched_rollout_env_steps_per_s": bare,
+            "single_env_steps_per_s": one, "vector_vs_bare_batched_rollout": vector / bare,
+            "vector_vs_single_env": vector / one}
 
 
-def _print_envs(envs) -> None:
+def bench_envs(seconds: float) -> tuple[list, list]:
+    ids = ("vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0")
+    return [bench_env(env_id, seconds) for env_id in ids], [bench_vector(env_id, 16, seconds) for env_id in ids]
+
+
+def _print_envs(envs, vectors) -> None:
     for r in envs:
         print(f"{r['env_id']:<32} benchmark_step {r['benchmark_step_env_steps_per_s']:8.0f} env steps/s "
-              f"(unwrapped {r['benchmark_step_unwrapped_env_steps_per_s']:.0f}) | bare mj_step loop "
-              f"{r['bare_mj_step_loop_with_ctrl_env_steps_per_s']:.0f} (nstep={r['frame_skip']}: "
-              f"{r['bare_mj_step_nstep_env_steps_per_s']:.0f}) | advance: rollout "
-              f"{r['advance_by_rollout_env_steps_per_s']:.0f} vs Python loop "
-              f"{r['advance_by_python_loop_env_steps_per_s']:.0f} | Box.sample {r['gymnasium_box_sample_us']:.1f} us,"
-              f" env sample {r['env_action_space_sample_us']:.1f} us")
+              f"(unwrapped {r['benchmark_step_unwrapped_env_steps_per_s']:.0f}) | bare mj_step(nstep="
+              f"{r['frame_skip']}) {r['bare_mj_step_nstep_env_steps_per_s']:.0f}: ratio "
+              f"{r['env_vs_bare_mj_step_nstep']:.2f} | per-step ctrl loop "
+              f"{r['bare_mj_step_loop_with_ctrl_env_steps_per_s']:.0f} | rollout per period "
+              f"{r['rollout_per_control_period_env_steps_per_s']:.0f}")
+    for r in vectors:
+        print(f"{r['env_id']:<32} vector x{r['num_envs']} {r['vector_env_steps_per_s']:8.0f} env steps/s | bare batched "
+              f"rollout {r['bare_batched_rollout_env_steps_per_s']:.0f}: ratio {r['vector_vs_bare_batched_rollout']:.2f}"
+              f" | single env {r['single_env_steps_per_s']:.0f}: {r['vector_vs_single_env']:.2f}x")
 
 
 def main() -> None:
@@ -198,14 +221,15 @@ def main() -> None:
     else:
         models = {"quarter_car": vv.presets.passenger_quarter_car(), "full_car": vv.presets.jazar_full_car()}
         results = [bench_vehicle(name, v, args.seconds, args.batch) for name, v in models.items()]
-    envs = bench_envs(args.env_seconds)
+    envs, vectors = bench_envs(args.env_seconds)
     report = {"machine": {"python": platform.python_version(), "mujoco": mujoco.__version__,
                           "cpus": __import__("os").cpu_count(), "load_average_1min": __import__("os").getloadavg()[0]},
               "results": results,
               "envs": envs,
+              "vector_envs": vectors,
               "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
     out.write_text(json.dumps(report, indent=2))
-    _print_envs(envs)
+    _print_envs(envs, vectors)
     for r in results:
         print(f"{r['model']:<12} bare {r['bare_mj_step_steps_per_s']:9.0f} steps/s | run {r['run_open_loop_vs_bare']:.2f}x"
               f" bare | run+controller {r['run_with_controller_vs_bare']:.2f}x | batched {r['batch']} x "

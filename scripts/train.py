@@ -3,7 +3,9 @@
     python scripts/train.py vv_mujoco/QuarterCarActive-v0 --algo sac --steps 200000 --out runs/qc_sac
 
 Settings are chosen for a 2-core CPU machine: 64x64 networks, one torch thread, off-policy updates every 4 steps
-(2 gradient steps each), PPO on 4 serial environments with VecNormalize (saved beside the model). Evaluation runs on
+(2 gradient steps each), PPO on 4 environments with VecNormalize (saved beside the model). The training cars run in
+one batched rollout per step (``--vec native``, the default; ``--vec dummy``: stable-baselines3's DummyVecEnv of
+single environments, the same numbers). Evaluation runs on
 held-out road seeds (>= vv_mujoco.envs.TRAIN_ROAD_SEEDS, never drawn in training); checkpoints are saved every
 ``--checkpoint-freq`` steps; TensorBoard only with ``--tensorboard DIR``. ``--relative-to-passive`` trains on the
 reward minus the passive car's on the same road (:class:`vv_mujoco.envs.wrappers.RelativeToPassive`);
@@ -148,6 +150,9 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default=None, help="output folder (default runs/<env>_<algo>_s<seed>)")
     parser.add_argument("--n-envs", type=int, default=None, help="parallel envs (default 1, PPO 4)")
+    parser.add_argument("--vec", choices=("native", "dummy"), default="native",
+                        help="native: the cars in one batched rollout per step (vv_mujoco.envs.sb3.NativeVecEnv); "
+                             "dummy: stable-baselines3's DummyVecEnv of single envs (same numbers, slower)")
     parser.add_argument("--eval-freq", type=int, default=10_000, help="steps between evaluations (0: none)")
     parser.add_argument("--eval-episodes", type=int, default=5, help="held-out roads per evaluation")
     parser.add_argument("--checkpoint-freq", type=int, default=50_000, help="steps between checkpoints (0: none)")
@@ -193,6 +198,7 @@ def main(argv=None) -> int:
     from stable_baselines3.common.vec_env import VecNormalize
 
     import vv_mujoco  # noqa: F401  (registers the environments)
+    from vv_mujoco.envs.sb3 import NativeVecEnv
     from vv_mujoco.envs.wrappers import RelativeToPassive
 
     class SaveNormalization(BaseCallback):
@@ -216,8 +222,12 @@ def main(argv=None) -> int:
     normalize = algo == "ppo"
 
     overrides = parse_overrides(args.override)
-    env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs={"overrides": overrides},
-                       wrapper_class=RelativeToPassive if args.relative_to_passive else None)
+    if args.vec == "native":  # the same cars, seeds and infos as make_vec_env's DummyVecEnv, in one rollout a step
+        env = NativeVecEnv(args.env_id, n_envs, overrides=overrides, relative_to_passive=args.relative_to_passive)
+        env.seed(args.seed)
+    else:
+        env = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs={"overrides": overrides},
+                           wrapper_class=RelativeToPassive if args.relative_to_passive else None)
     eval_env = make_vec_env(args.env_id, n_envs=1, seed=args.seed + 1,
                             env_kwargs={"road_seeds": held_out_seeds(args.eval_episodes), "overrides": overrides})
     if normalize:
@@ -257,7 +267,7 @@ def main(argv=None) -> int:
         env.save(str(out / "vecnormalize.pkl"))
         norm = env
     record = {"env_id": args.env_id, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed,
-              "n_envs": n_envs, "relative_to_passive": args.relative_to_passive,
+              "n_envs": n_envs, "vec": args.vec, "relative_to_passive": args.relative_to_passive,
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}

@@ -26,10 +26,10 @@ def test_every_shipped_spec_is_registered_and_valid():
         assert config.id.startswith("vv_mujoco/") and config.id in gym.registry
         spec = gym.spec(config.id)
         assert spec.entry_point == ENTRY_POINT and spec.max_episode_steps == config.max_episode_steps
-    kinds = {(type(load_spec(n).vehicle_factory()()).__name__, load_spec(n).actuator["type"]) for n in available_specs()}
+    kinds = {(type(load_spec(n).vehicle.make()).__name__, load_spec(n).actuator.type) for n in available_specs()}
     assert {("QuarterCar", "active"), ("QuarterCar", "semi_active"), ("BicycleCar", "active"), ("HalfCar", "active"),
             ("FullCar", "active")} <= kinds
-    assert any(load_spec(n).observation["preview_points"] > 0 for n in available_specs())
+    assert any(load_spec(n).observation.preview_points > 0 for n in available_specs())
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -49,7 +49,7 @@ def test_action_rate_cost_is_the_squared_change_of_the_action():
     (an action, and a physical force through step_command)."""
     env = vv.make_env("vv_mujoco/QuarterCarActive-v0", overrides={"reward": {"action_rate": 2.0}})
     env.reset(seed=0)
-    limit = env.unwrapped.config.actuator["force_limit"]
+    limit = env.unwrapped.config.actuator.force_limit
     for action, expected in ((0.25, 2.0 * 0.25**2), (0.25, 0.0), (-0.5, 2.0 * 0.75**2)):
         info = env.step(np.array([action], dtype=np.float32))[4]
         assert info["reward_action_rate"] == pytest.approx(-expected, rel=1e-6)
@@ -157,7 +157,7 @@ def test_skyhook_episode_reproduces_simulator_run_with_zero_order_hold_exactly(e
     policy = make_policy("skyhook", env)
     info, _ = run_episode(env, policy, seed=5)
     base = env.unwrapped
-    held = ZeroOrderHold(policy.controller, base.frame_skip, clip=base.config.actuator["force_limit"])
+    held = ZeroOrderHold(policy.controller, base.frame_skip, clip=base.config.actuator.force_limit)
     reference = _simulator_for(env).run(base.max_episode_steps * base.dt, controller=held)
     expected = ride_metrics(reference, travel_limit=0.08)
     assert {k: info["episode_metrics"][k] for k in expected} == expected
@@ -204,11 +204,27 @@ def test_comfort_reward_is_the_episode_a_w_of_the_metrics():
             break
     a_w = info["episode_metrics"]["a_w"]
     assert total == pytest.approx(-info["episode_metrics"]["steps"] * a_w**2, rel=1e-9)
+    # the observed filter state is in input-normal coordinates, so its squared norm is x' P^-1 x for the state x of
+    # any realization of the Wk filter after the episode's CG acceleration, P that realization's Gramian for a unit
+    # white input. Here: scipy's sosfilt from rest, whose state is the transposed direct form II of each section.
+    import scipy.linalg
+    import scipy.signal
+
     base = env.unwrapped
     names = base.observation_names
-    state = obs[names.index("weighted_accel_state0"):names.index("weighted_accel_state7") + 1]
-    expected = np.clip(0.2 * base._filter.input_normal @ base._fbuf[base.frame_skip:], -10.0, 10.0)
-    np.testing.assert_allclose(state, expected, rtol=1e-6, atol=1e-6)
+    state = obs[names.index("weighted_accel_state0"):names.index("weighted_accel_state7") + 1] / 0.2
+    sos = vv.metrics.weighting_sos(1.0 / base.physics_dt, "k")
+    _, final = scipy.signal.sosfilt(sos, base.trajectory().body_accel, zi=np.zeros((sos.shape[0], 2)))
+    A, B = np.zeros((0, 0)), np.zeros((0, 1))
+    C, D = np.zeros((1, 0)), np.ones((1, 1))  # the cascade so far: y = C x + D u
+    for b0, b1, b2, _, a1, a2 in sos:  # one section of transposed direct form II, fed the cascade's output
+        As, Bs, Cs = np.array([[-a1, 1.0], [-a2, 0.0]]), np.array([[b1 - a1 * b0], [b2 - a2 * b0]]), np.array([[1.0, 0]])
+        A = np.block([[A, np.zeros((A.shape[0], 2))], [Bs @ C, As]])
+        B = np.vstack([B, Bs @ D])
+        C, D = np.hstack([b0 * C, Cs]), b0 * D
+    gramian = scipy.linalg.solve_discrete_lyapunov(A, B @ B.T)
+    x = final.ravel()
+    assert float(state @ state) == pytest.approx(float(x @ np.linalg.solve(gramian, x)), rel=1e-5)
 
 
 @pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/QuarterCarSemiActive-v0"])
@@ -340,7 +356,7 @@ def test_diverging_simulation_terminates_with_a_finite_observation():
     base = env.unwrapped
     for _ in range(10):
         last, *_ = env.step(np.zeros(1, dtype=np.float32))
-    base._states[0, 10 * base.frame_skip - 1, 1:3] = np.nan
+    base.cars.states[0, 10 * base.frame_skip - 1, 1:3] = np.nan
     obs, reward, terminated, truncated, info = env.step(np.zeros(1, dtype=np.float32))
     assert terminated and info["diverged"] and info["episode_metrics"]["diverged"]
     assert np.array_equal(obs, last) and np.isfinite(obs).all()

@@ -23,22 +23,6 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "vv_mujoco"
 
-# Offenders left in the modules being rewritten on the simulator/environment branch (sim.py, mjcf.py, render.py,
-# validate.py, cli.py and envs/), as (file relative to the package, private name or reached attribute). The rewrite
-# removes them; every other module must stay clean. Empty this list as they go.
-ALLOWED = {
-    # render.py draws from the simulator's private plant (_Plant: joint addresses, equilibrium q_eq)
-    ("render.py", "plant"),
-    # validate.py reads the contact-mode equilibrium (plant.q_eq, plant.wheel_q) to measure the wheel lift
-    ("validate.py", "plant"),
-    # envs/suspension.py builds its model and state view from the simulator's private plant
-    ("envs/suspension.py", "plant"),
-    # envs/suspension.py takes the clip ufunc from numpy's private numpy._core (np._core.umath.clip)
-    ("envs/suspension.py", "_core"),
-    # envs/policies.py reads the environment's private vehicle data (env.unwrapped._p.cs)
-    ("envs/policies.py", "_p"),
-}
-
 _ALLOWED_PRIVATE = {"_replace", "_asdict", "_fields", "_make"}  # the documented namedtuple API
 _OUTSIDE = re.compile(r"shared/refs|\.\./shared|/work/")
 _MARKDOWN = re.compile(r"[\w./-]*\w\.md\b")
@@ -132,18 +116,9 @@ def _offenders() -> set[tuple[str, str, int, str]]:
 
 
 def test_no_module_uses_another_modules_private_names():
-    """Asserts that no module imports or reaches into a private name of another module, beyond the allow-list."""
-    offenders = sorted(o for o in _offenders() if (o[0], o[1]) not in ALLOWED)
+    """Asserts that no module imports or reaches into a private name of another module."""
+    offenders = sorted(_offenders())
     assert not offenders, "\n".join(f"vv_mujoco/{f}:{line}: {kind}" for f, _, line, kind in offenders)
-
-
-def test_allow_list_holds_only_remaining_offenders_of_the_modules_being_rewritten():
-    """Asserts that every allow-listed (file, name) still offends, so the list shrinks as the offenders go, and that
-    it names only the simulator, MJCF, rendering, validation, CLI and environment modules."""
-    present = {(f, name) for f, name, _, _ in _offenders()}
-    assert ALLOWED <= present, f"no longer offending, remove from ALLOWED: {sorted(ALLOWED - present)}"
-    rewritten = {"sim.py", "mjcf.py", "render.py", "validate.py", "cli.py"}
-    assert all(f in rewritten or f.startswith("envs/") for f, _ in ALLOWED)
 
 
 def _text_files() -> list[Path]:

@@ -67,5 +67,5 @@ else:
     from .envs import register_envs as _register_envs
 
     _register_envs()
-    _LAZY["make_env"] = "envs"
-    __all__.append("make_env")
+    _LAZY.update(make_env="envs", make_vec="envs")
+    __all__ += ["make_env", "make_vec"]

@@ -60,8 +60,8 @@ def validate_command(args) -> int:
     for i, name in enumerate(names, 1):
         _table(f"[{i}/{len(names)}] {name} (MuJoCo vs analytic twin and solve_ivp)")
         ok &= _rows(validation_rows(getattr(presets, name)(), contact=not args.point_only), start)
-    print(f"\n{'every check meets its bar' if ok else 'SOME CHECKS MISS THEIR BAR'} ({time.perf_counter() - start:.0f} s;"
-          " rows with bar '-' are reported without a claim)")
+    verdict = "every check meets its bar" if ok else "SOME CHECKS MISS THEIR BAR"
+    print(f"\n{verdict} ({time.perf_counter() - start:.0f} s; rows with bar '-' are reported without a claim)")
     return 0 if ok else 1
 
 
@@ -120,7 +120,7 @@ def rollout_command(args) -> int:
                    "camera": args.camera} if video else {}
     trained = training_overrides(args.policy)  # a saved policy runs in the env it was trained in
     probe = vv.make_env(args.env_id, overrides=trained)
-    control_hz = probe.unwrapped.config.timing["control_hz"]
+    control_hz = probe.unwrapped.config.timing.control_hz
     probe.close()
     steps = int(round(args.seconds * control_hz))
     if steps < 1 or abs(steps - args.seconds * control_hz) > 1e-6 * max(1.0, steps):

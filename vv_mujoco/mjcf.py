@@ -53,12 +53,13 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from ._checks import ParameterError, one_of, positive
+from ._checks import ParameterError, nonnegative, one_of, positive
 from .linear import LinearModel
 from .elements import MRDamper, stick_slip_law
 from .params import GRAVITY, BicycleCar, FullCar, HalfCar, Layout, OneEighthCar, QuarterCar, element
 
 __all__ = ["build_model", "build_spec", "model_path", "available_models", "element", "default_timestep",
+           "MEASUREMENT_SENSORS",
            "tire_damping_ratio", "DEFAULT_TIMESTEP", "STICK_SLIP_TIMESTEP", "DAMPED_TIRE_TIMESTEP",
            "HEAVY_TIRE_DAMPING", "MODEL_FILES",
            "TIRE_MODES", "TREAD_MASS", "TREAD_RATED_LOAD", "TREAD_ACCEL", "ROAD_MASS"]
@@ -105,7 +106,7 @@ _CONTACT_GAP = 0.002  # [m] keep a contact row active across the convex kinks be
 ROAD_MASS = 1e9
 """Mass of each contact-mode road surface body [kg]: so heavy that the dynamic tire force changes its velocity by
 less than 1e-9 m/s per step (1e10 kg degrades MuJoCo's constraint solver); the simulator sets its velocity through
-an applied force (see :meth:`vv_mujoco.sim._Plant.road_controls`)."""
+an applied force (see :meth:`vv_mujoco.plant.Plant.road_controls`)."""
 _HFIELD_HALF_WIDTH = 0.15  # [m] lateral half-width of each road strip (drawing; the tread is a point)
 _LEAD_IN = 1.0  # [m] level road before the front corners' start, beyond the wheelbase
 _WHEEL_RADIUS = 0.3  # [m] drawing only: the point tire acts at the wheel joint, not at a geometric contact
@@ -162,7 +163,8 @@ def default_timestep(vehicle) -> float:
     return DEFAULT_TIMESTEP
 
 
-def build_model(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None) -> mujoco.MjModel:
+def build_model(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None, measurements=False,
+                lag: float = 0.0, force_limit: float | None = None, damping_range=None, twin=None) -> mujoco.MjModel:
     """Compile the MuJoCo model of ``vehicle`` with every physical parameter written from it.
 
     Parameters
@@ -175,13 +177,30 @@ def build_model(vehicle, *, timestep: float | None = None, tire: str = "point", 
         Tire mode (see the module docstring).
     tracks : sequence of Profile, optional
         Required for ``tire="contact"``: the left (and right) road profiles on uniform grids, one hfield each.
+    measurements : bool
+        Add the sensors a car carries, per corner (:data:`MEASUREMENT_SENSORS`): the body's vertical acceleration
+        and velocity above the wheel, the suspension travel rate and the wheel's vertical acceleration. Sensors do
+        not change the dynamics.
+    lag : float
+        Time constant [s], >= 0, of a first-order lag between the active force command and the force (MuJoCo
+        ``filterexact`` dynamics on the ``active`` actuators; 0: none).
+    force_limit : float, optional
+        Limit the ``active`` actuators' control to ``+-force_limit`` [N] (``ctrlrange``; MuJoCo clamps it).
+    damping_range : (float, float), optional
+        Limit each corner's total damping to ``[c_min, c_max]`` [N s/m]: the ``damper_cmd`` control range becomes
+        ``[c_min - cs, c_max - cs]``.
+    twin : LinearModel, optional
+        The vehicle's analytic twin, if already built (its static loads size the contact treads and place the
+        bump stops' dead bands).
 
     Returns
     -------
     mujoco.MjModel
         ``qpos = 0`` is the unloaded reference geometry over a flat road at height 0.
     """
-    model = build_spec(vehicle, timestep=timestep, tire=tire, tracks=tracks).compile()
+    spec = build_spec(vehicle, timestep=timestep, tire=tire, tracks=tracks, measurements=measurements, lag=lag,
+                      force_limit=force_limit, damping_range=damping_range, twin=twin)
+    model = spec.compile()
     if tire == "contact":
         _exclude_road_inertia(model)
     return model
@@ -197,8 +216,10 @@ def _exclude_road_inertia(model: mujoco.MjModel) -> None:
     model.stat.meaninertia = float(np.mean([model.dof_M0[i] for i in range(model.nv) if i not in road]))
 
 
-def build_spec(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None) -> mujoco.MjSpec:
-    """The editable ``mujoco.MjSpec`` behind :func:`build_model` (for users who add elements before compiling)."""
+def build_spec(vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None, measurements=False,
+               lag: float = 0.0, force_limit: float | None = None, damping_range=None, twin=None) -> mujoco.MjSpec:
+    """The editable ``mujoco.MjSpec`` behind :func:`build_model` (same arguments; for users who add elements before
+    compiling)."""
     if type(vehicle) not in MODEL_FILES:
         raise ParameterError(f"vehicle must be one of {[c.__name__ for c in MODEL_FILES]}, "
                              f"got {type(vehicle).__name__}")
@@ -206,17 +227,59 @@ def build_spec(vehicle, *, timestep: float | None = None, tire: str = "point", t
     spec.option.timestep = default_timestep(vehicle) if timestep is None else positive("timestep", timestep, "s")
     spec.option.gravity = [0.0, 0.0, -GRAVITY]
     layout = vehicle.layout()
+    loads = (twin or LinearModel(vehicle)).static_loads()  # also checks that the stops lie outside equilibrium
     _write_body(spec, layout)
     for corner in layout.corners:
         _write_corner(spec, layout, corner)
     _write_bars(spec, layout)
-    _write_nonlinear(spec, vehicle)
+    _write_nonlinear(spec, layout, loads)
+    if measurements:
+        _add_measurements(spec, layout)
+    if nonnegative("lag", lag, "s") > 0.0:
+        for c in layout.corners:
+            act = spec.actuator(element("active", c.name))
+            act.dyntype, act.dynprm[0] = mujoco.mjtDyn.mjDYN_FILTEREXACT, lag
+    _write_command_ranges(spec, layout, force_limit, damping_range)
     if one_of("tire", tire, set(TIRE_MODES)) == "contact":
         lead_in = float(np.ptp([c.x for c in layout.corners])) + _LEAD_IN
-        _add_contact_tires(spec, vehicle, [_with_lead_in(t, lead_in) for t in _uniform_tracks(tracks)])
+        _add_contact_tires(spec, layout, loads, [_with_lead_in(t, lead_in) for t in _uniform_tracks(tracks)])
     elif tracks is not None:
         raise ParameterError("tracks are used only with tire='contact'")
     return spec
+
+
+def _write_command_ranges(spec: mujoco.MjSpec, layout: Layout, force_limit, damping_range) -> None:
+    """Control ranges of the active force [N] and of the damping command (total damping [N s/m] less ``cs``)."""
+    for c in layout.corners:
+        if force_limit is not None:
+            limit = positive("force_limit", force_limit, "N")
+            act = spec.actuator(element("active", c.name))
+            act.ctrllimited, act.ctrlrange = True, [-limit, limit]
+        if damping_range is not None and c.has_wheel:
+            c_min, c_max = (nonnegative(name, value, "N s/m") for name, value in zip(("c_min", "c_max"), damping_range))
+            if c_max <= c_min:
+                raise ParameterError(f"damping_range must have c_max > c_min N s/m, got {damping_range}")
+            act = spec.actuator(element("damper_cmd", c.name))
+            act.ctrllimited, act.ctrlrange = True, [c_min - c.cs, c_max - c.cs]
+
+
+MEASUREMENT_SENSORS = {"body_accel": (mujoco.mjtSensor.mjSENS_FRAMELINACC, "susp_top"),
+                       "body_vel": (mujoco.mjtSensor.mjSENS_FRAMELINVEL, "susp_top"),
+                       "travel_rate": (mujoco.mjtSensor.mjSENS_TENDONVEL, "susp"),
+                       "wheel_accel": (mujoco.mjtSensor.mjSENS_FRAMELINACC, "susp_bottom")}
+"""The sensors of ``measurements=True``, per corner, named ``measured_<signal>_<corner>``: (type, the site or
+tendon it reads, per corner). Linear accelerations include gravity, as an accelerometer's do."""
+
+
+def _add_measurements(spec: mujoco.MjSpec, layout: Layout) -> None:
+    for c in layout.corners:
+        if not c.has_wheel:
+            raise ParameterError("measurements need a car with wheels (the 1/8 car has no suspension sensors)")
+        for signal, (kind, target) in MEASUREMENT_SENSORS.items():
+            objtype = mujoco.mjtObj.mjOBJ_TENDON if kind == mujoco.mjtSensor.mjSENS_TENDONVEL else \
+                mujoco.mjtObj.mjOBJ_SITE
+            spec.add_sensor(name=element(f"measured_{signal}", c.name), type=kind, objtype=objtype,
+                            objname=element(target, c.name))
 
 
 def _uniform_tracks(tracks):
@@ -248,16 +311,15 @@ def _with_lead_in(track, length: float):
     return np.concatenate([lead, x]), np.concatenate([np.full(count, z[0]), z])
 
 
-def _add_contact_tires(spec: mujoco.MjSpec, vehicle, tracks) -> None:
+def _add_contact_tires(spec: mujoco.MjSpec, layout: Layout, loads: dict, tracks) -> None:
     """Add the hfield road strips, treads and wheel-to-tread tire tendons of ``tire="contact"``."""
     spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    dt, layout = spec.option.timestep, vehicle.layout()
+    dt = spec.option.timestep
     for i, (x, z) in enumerate(tracks):
         span = max(float(np.ptp(z)), 1e-9)
         field = spec.add_hfield(name=f"track{i}", nrow=2, ncol=z.size,
                                 size=[0.5 * float(x[-1] - x[0]), _HFIELD_HALF_WIDTH, span, 0.1])
         field.userdata = list(np.tile((z - z.min()) / span, 2))
-    loads = LinearModel(vehicle).static_loads()
     for c in layout.corners:
         mass = TREAD_MASS * max(1.0, loads[element("tire", c.name)] / TREAD_RATED_LOAD)
         upper = element("wheel", c.name) if c.has_wheel else "heave"
@@ -328,18 +390,14 @@ MIN_FORCE_RANGE = 1e-9
 _BIG_LENGTH = 1e3  # [m] open end of a one-sided dead band
 
 
-def _write_nonlinear(spec: mujoco.MjSpec, vehicle) -> None:
+def _write_nonlinear(spec: mujoco.MjSpec, layout: Layout, loads: dict) -> None:
     """Write the bump stops, progressive springs, damper laws and MR dampers of every corner (see the module
     docstring)."""
-    corners = [c for c in vehicle.layout().corners
+    corners = [c for c in layout.corners
                if c.has_wheel and (c.stops or c.damper or c.ks3 > 0 or isinstance(c.semi_active, MRDamper))]
-    if not corners:
-        return
-    loads = LinearModel(vehicle).static_loads()  # also checks that the stops lie outside static equilibrium
-    reference = spec.compile()
     for c in corners:
         susp = element("susp", c.name)
-        length_eq = reference.tendon_lengthspring[reference.tendon(susp).id, 0] - loads[element("spring", c.name)] / c.ks
+        length_eq = _reference_length(spec, c) - loads[element("spring", c.name)] / c.ks
         if c.stops is not None:
             st = c.stops
             _path_tendon(spec, susp, element("stop_bound", c.name), [st.k - c.ks, 0.0, st.k3],
@@ -354,6 +412,13 @@ def _write_nonlinear(spec: mujoco.MjSpec, vehicle) -> None:
             mr = c.semi_active
             fy = max(float(mr.yield_force(0.0)), MIN_FORCE_RANGE)
             _rate_actuator(spec, element("damper_mr", c.name), susp, mr.preyield, (-fy, fy))
+
+
+def _reference_length(spec: mujoco.MjSpec, corner) -> float:
+    """Length [m] of a corner's suspension tendon at ``qpos = 0``: from its top site on the body to the wheel."""
+    top = np.add(spec.body("body").pos, spec.site(element("susp_top", corner.name)).pos)
+    bottom = np.add(spec.body(element("wheel", corner.name)).pos, spec.site(element("susp_bottom", corner.name)).pos)
+    return float(np.linalg.norm(top - bottom))
 
 
 def _path_tendon(spec: mujoco.MjSpec, template: str, name: str, stiffness, springlength) -> None:

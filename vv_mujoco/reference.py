@@ -120,8 +120,7 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
         t_end = min((te[0] for te in end if te.size), default=np.inf)
         stop_events += [(float(te), *label) for times, label in zip(sol.t_events[len(kt):], suspension.labels)
                         for te in times if te < t_end]
-        # solve_ivp returns lists when no t_eval point is left (an event after the last output time)
-        sol.t, sol.y = np.asarray(sol.t, dtype=float), np.asarray(sol.y, dtype=float).reshape(y.size, -1)
+        sol.t, sol.y = _arrays(sol, y.size)
         if sol.status != 1:
             pieces_t.append(sol.t)
             pieces_y.append(sol.y)
@@ -174,6 +173,12 @@ class _Suspension:
             f += damper_force(c, v, current) + c.cs * v  # the law replaces the linear damper inside C_s
             out += a * f
         return out
+
+
+def _arrays(sol, n: int):
+    """A solution's output times (k,) and states (n, k) as arrays: solve_ivp returns lists when no t_eval point is
+    left in the span (an event after the last output time)."""
+    return np.asarray(sol.t, dtype=float), np.asarray(sol.y, dtype=float).reshape(n, -1)
 
 
 def _located(function):

@@ -3,7 +3,9 @@
 ``import vv_mujoco`` registers one Gymnasium id per shipped spec file, in the namespace ``vv_mujoco/``
 (``gymnasium.make("vv_mujoco/QuarterCarActive-v0")``); :func:`make_env` makes an environment from a user's own spec.
 The environment class is :class:`vv_mujoco.envs.suspension.SuspensionEnv` (documented there: spaces, rewards,
-episode end); the spec format is documented in :mod:`vv_mujoco.envs.spec`.
+episode end); the spec format is documented in :mod:`vv_mujoco.envs.spec`. :func:`make_vec` makes the native vector
+environment (:mod:`vv_mujoco.envs.vector`: N cars in one batched rollout per step), and
+:class:`vv_mujoco.envs.sb3.NativeVecEnv` is the same cars as a stable-baselines3 ``VecEnv``.
 
 Importing this package imports neither MuJoCo nor Gymnasium (registration uses string entry points).
 """
@@ -14,7 +16,7 @@ from .spec import (EnvConfig, SpecError, TRAIN_ROAD_SEEDS, available_specs, load
                    spec_path)
 
 __all__ = ["ENTRY_POINT", "EnvConfig", "SpecError", "TRAIN_ROAD_SEEDS", "available_specs", "load_spec", "make_env",
-           "register_envs", "registered_ids", "spec_dir", "spec_path"]
+           "make_vec", "register_envs", "registered_ids", "spec_dir", "spec_path"]
 
 ENTRY_POINT = "vv_mujoco.envs.suspension:SuspensionEnv"
 """Gymnasium entry point of every registered id."""
@@ -104,3 +106,38 @@ def make_env(spec, **kwargs):
     env_spec = EnvSpec(id=config.id, entry_point=ENTRY_POINT, max_episode_steps=config.max_episode_steps,
                        kwargs={"spec": source})
     return gymnasium.make(env_spec, **kwargs)
+
+
+def make_vec(spec, num_envs: int, **kwargs):
+    """A native vector environment: ``num_envs`` cars of a spec advanced by one ``mujoco.rollout`` call per step.
+
+    Parameters
+    ----------
+    spec : str, os.PathLike or dict
+        A registered id, a shipped spec name, a path to a TOML spec, or a parsed table.
+    num_envs : int
+        Number of cars.
+    **kwargs
+        Arguments of :class:`~vv_mujoco.envs.vector.SuspensionVectorEnv` (``nthread``, ``road_seeds``,
+        ``overrides``, ``episode_metrics``).
+
+    Returns
+    -------
+    gymnasium.vector.VectorEnv
+        With Gymnasium 1.x next-step autoreset; car i matches a single environment seeded ``seed + i``.
+
+    Examples
+    --------
+    >>> import vv_mujoco as vv
+    >>> envs = vv.make_vec("vv_mujoco/QuarterCarActive-v0", num_envs=4)
+    >>> obs, infos = envs.reset(seed=0)
+    >>> obs.shape
+    (4, 14)
+    """
+    import gymnasium
+
+    from .vector import SuspensionVectorEnv
+
+    if isinstance(spec, str) and spec in gymnasium.registry:
+        spec = gymnasium.registry[spec].kwargs["spec"]
+    return SuspensionVectorEnv(spec, num_envs, **kwargs)

@@ -97,7 +97,7 @@ class _Passive:
     """Zero active force, or the passive damping ``cs`` of a semi-active damper."""
 
     def __init__(self, env):
-        self.cs = env.unwrapped._p.cs.copy()
+        self.cs = env.unwrapped.passive_damping
 
     def __call__(self, t, state):
         return np.zeros(self.cs.size)

@@ -15,9 +15,10 @@ A spec file describes one environment (see ``envs/quarter_car_active.toml`` for 
     [limits]       # bump-stop travel [m], terminate, penalty
     [timing]       # physics_hz, control_hz, episode_seconds
 
-Every section and key is optional except ``id`` and ``vehicle.preset``; defaults are in :data:`DEFAULTS`. Unknown
-sections or keys, values out of range and inconsistent combinations raise :class:`SpecError` (a
-:class:`~vv_mujoco.ParameterError`) naming the file, the field and the allowed range.
+Every section and key is optional except ``id`` and ``vehicle.preset``. Each section is a frozen dataclass below
+whose fields carry their meaning, unit and default (``DEFAULTS`` collects the defaults). Unknown sections or keys,
+values out of range and inconsistent combinations raise :class:`SpecError` (a :class:`~vv_mujoco.ParameterError`)
+naming the file, the field and the allowed range.
 
 This module imports neither MuJoCo nor Gymnasium.
 """
@@ -29,13 +30,14 @@ import dataclasses
 import difflib
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._checks import ParameterError
 
-__all__ = ["SpecError", "EnvConfig", "load_spec", "spec_dir", "spec_path", "available_specs", "DEFAULTS",
-           "OBSERVATIONS", "MEASURED_OBSERVATIONS", "EVENT_TYPES", "TRAIN_ROAD_SEEDS"]
+__all__ = ["SpecError", "EnvConfig", "VehicleSpec", "RoadSpec", "EventSpec", "ActuatorSpec", "ObservationSpec",
+           "RewardSpec", "LimitsSpec", "TimingSpec", "load_spec", "read_spec", "spec_dir", "spec_path",
+           "available_specs", "DEFAULTS", "OBSERVATIONS", "MEASURED_OBSERVATIONS", "EVENT_TYPES", "TRAIN_ROAD_SEEDS"]
 
 TRAIN_ROAD_SEEDS = 1_000_000
 """Training episodes draw their road seed from ``[0, TRAIN_ROAD_SEEDS)``; seeds from here on are held out for
@@ -58,95 +60,174 @@ _WEIGHTINGS = ("Wk", "none")
 _TRACKS = ("identical", "independent", "coherence")
 _WHEELED_PRESETS = None  # filled lazily: presets returning a car with wheels
 
-DEFAULTS = {
-    "vehicle": {"preset": None, "params": {}, "randomize": {}},
-    "road": {"classes": ["C"], "speed": 20.0, "tracks": "identical", "dx": 0.05, "band": [0.011, 2.83],
-             "events": []},
-    "actuator": {"type": "active", "force_limit": 2000.0, "lag": 0.0, "c_min": None, "c_max": None},
-    "observation": {"signals": ["body_accel", "travel", "travel_rate"], "preview_distance": 0.0,
-                    "preview_points": 0, "clip": 10.0},
-    "reward": {"weighting": "Wk", "body_accel": 1.0, "pitch_accel": 0.0, "roll_accel": 0.0, "travel": 0.0,
-               "travel_soft_limit": 0.0, "tire_load": 0.0, "force": 0.0, "power": 0.0, "action_rate": 0.0},
-    "limits": {"bump_stop": 0.08, "terminate": True, "penalty": 100.0},
-    "timing": {"physics_hz": 1000, "control_hz": 100, "episode_seconds": 10.0},
-}
-"""Default value of every spec key (``None``: required, or only meaningful for another actuator type)."""
-
-_EVENT_KEYS = {"type", "probability", "height", "depth", "length", "start"}
-_TOP_KEYS = {"id", "description"} | set(DEFAULTS)
-
 
 class SpecError(ParameterError):
     """An environment spec is malformed: the message names the file, the field and what is allowed."""
 
 
-# --------------------------------------------------------------------------------------------------- the config
+def _doc(default, doc: str):
+    """A dataclass field with its default and its documentation (meaning and unit) in the metadata."""
+    factory = {"default_factory": lambda: copy.deepcopy(default)} if isinstance(default, (dict, list)) else \
+        {"default": default}
+    return field(metadata={"doc": doc}, **factory)
+
+
+# ------------------------------------------------------------------------------------------------------ sections
 @dataclass(frozen=True)
-class EventConfig:
-    """One random road event: its type, the probability that an episode has it, and ranges of its fields.
+class VehicleSpec:
+    """``[vehicle]``: the car."""
 
-    Ranges are ``(low, high)`` [m], drawn uniformly; ``start`` is the distance of its leading edge from the start
-    of the road [m].
-    """
+    preset: str = _doc(None, "a function of vv_mujoco.presets returning a car with wheels (required)")
+    params: dict = _doc({}, "overrides of the preset's top-level number fields [SI units of each field]")
+    randomize: dict = _doc({}, "per-episode uniform factor in [1 - r, 1 + r] on these fields (r <= 0.5); "
+                               "corner fields (mu, ks, cs, kt, ct) scale every corner")
 
-    type: str
-    probability: float
-    amplitude: tuple
-    length: tuple
-    start: tuple
+    def make(self):
+        """The parameter object: the preset with ``params`` applied."""
+        from .. import presets
+
+        vehicle = getattr(presets, self.preset)()
+        return dataclasses.replace(vehicle, **self.params) if self.params else vehicle
+
+
+@dataclass(frozen=True)
+class EventSpec:
+    """One ``[[road.events]]`` entry: a random road event, present in an episode with ``probability``; the ranges
+    ``(low, high)`` [m] are drawn uniformly."""
+
+    type: str = _doc(None, f"one of {list(EVENT_TYPES)}")
+    probability: float = _doc(1.0, "share of the episodes with the event, in [0, 1]")
+    amplitude: tuple = _doc((0.0, 0.0), "height, or depth of a Pothole [m]")
+    length: tuple = _doc((1.0, 1.0), "length along the road [m]")
+    start: tuple = _doc((0.0, 0.0), "distance of its leading edge from the start of the road [m]")
+
+
+@dataclass(frozen=True)
+class RoadSpec:
+    """``[road]``: the random road of each episode."""
+
+    classes: tuple = _doc(("C",), "ISO 8608 classes, one drawn per episode")
+    speed: tuple = _doc((20.0, 20.0), "forward speed range [m/s], drawn uniformly per episode")
+    tracks: str | float = _doc("identical", "right track: identical, independent, coherence (isotropic road at "
+                                            "the track width) or a cross-spectral ratio rho in [0, 1]")
+    dx: float = _doc(0.05, "road grid step [m]")
+    band: tuple = _doc((0.011, 2.83), "synthesis band [cycle/m] (ISO 8608 standard band)")
+    events: tuple = _doc((), "random road events (EventSpec)")
+
+
+@dataclass(frozen=True)
+class ActuatorSpec:
+    """``[actuator]``: what the agent commands at each corner."""
+
+    type: str = _doc("active", "active (a force) or semi_active (a damping coefficient)")
+    force_limit: float | None = _doc(2000.0, "active: force of action 1 [N] (+ extends the suspension)")
+    lag: float | None = _doc(0.0, "active: first-order lag time constant [s] (0: none)")
+    c_min: float | None = _doc(None, "semi_active: damping of action -1 [N s/m]")
+    c_max: float | None = _doc(None, "semi_active: damping of action 1 [N s/m]")
+
+    @property
+    def active(self) -> bool:
+        return self.type == "active"
+
+
+@dataclass(frozen=True)
+class ObservationSpec:
+    """``[observation]``: what the agent sees (signals of SuspensionEnv's Observation Space table)."""
+
+    signals: tuple = _doc(("body_accel", "travel", "travel_rate"), f"drawn from {list(OBSERVATIONS)}")
+    preview_distance: float = _doc(0.0, "road preview ahead of each wheel [m] (0: none)")
+    preview_points: int = _doc(0, "road heights in the preview, evenly spaced up to preview_distance")
+    clip: float = _doc(10.0, "bound of the scaled observation")
+
+
+@dataclass(frozen=True)
+class RewardSpec:
+    """``[reward]``: weights of the reward terms (SuspensionEnv's Rewards table), all >= 0."""
+
+    weighting: str = _doc("Wk", "ISO 2631-1 weighting of the body acceleration: Wk or none")
+    body_accel: float = _doc(1.0, "comfort: mean square weighted CG acceleration [1/(m/s^2)^2]")
+    pitch_accel: float = _doc(0.0, "mean square pitch acceleration [1/(rad/s^2)^2]")
+    roll_accel: float = _doc(0.0, "mean square roll acceleration [1/(rad/s^2)^2]")
+    travel: float = _doc(0.0, "mean square travel over the bump-stop travel [-]")
+    travel_soft_limit: float = _doc(0.0, "travel below which the travel term is zero [m]")
+    tire_load: float = _doc(0.0, "mean square dynamic tire load over the static load [-]")
+    force: float = _doc(0.0, "active: mean square force over the force limit [-]")
+    power: float = _doc(0.0, "active: mean absolute actuator power over force_limit x 1 m/s [-]")
+    action_rate: float = _doc(0.0, "square of the action's change per control step [-]")
+
+
+@dataclass(frozen=True)
+class LimitsSpec:
+    """``[limits]``: the bump stop the travel is judged against."""
+
+    bump_stop: float = _doc(0.08, "travel at which the bump stop is struck [m]")
+    terminate: bool = _doc(True, "a strike ends the episode (else it costs the penalty in every step it lasts)")
+    penalty: float = _doc(100.0, "cost of a strike step (and of every remaining step when an episode terminates)")
+
+
+@dataclass(frozen=True)
+class TimingSpec:
+    """``[timing]``: rates and episode length."""
+
+    physics_hz: int = _doc(1000, "physics rate [Hz]")
+    control_hz: int = _doc(100, "control rate [Hz], a divisor of physics_hz")
+    episode_seconds: float = _doc(10.0, "episode length [s], a whole number of control periods")
+
+
+SECTIONS = {"vehicle": VehicleSpec, "road": RoadSpec, "actuator": ActuatorSpec, "observation": ObservationSpec,
+            "reward": RewardSpec, "limits": LimitsSpec, "timing": TimingSpec}
+
+DEFAULTS = {name: {f.name: (f.default if f.default is not dataclasses.MISSING else f.default_factory())
+                   for f in dataclasses.fields(cls)} for name, cls in SECTIONS.items()}
+"""Default value of every spec key (``None``: required, or only meaningful for another actuator type)."""
+DEFAULTS["road"]["events"] = []
+
+_EVENT_KEYS = {"type", "probability", "height", "depth", "length", "start"}
+_TOP_KEYS = {"id", "description"} | set(SECTIONS)
 
 
 @dataclass(frozen=True)
 class EnvConfig:
-    """A validated environment spec (the sections as plain dicts of validated values, plus derived numbers).
+    """A validated environment spec: one frozen dataclass per section, and numbers derived from them.
 
     Attributes
     ----------
     id, description, source : str
         Gymnasium id, one-line description, and the file it came from.
-    vehicle, road, actuator, observation, reward, limits, timing : dict
-        The validated sections (keys as in :data:`DEFAULTS`; ranges as ``(low, high)`` tuples).
-    events : tuple of EventConfig
-        The road events.
+    vehicle, road, actuator, observation, reward, limits, timing
+        The validated sections (:class:`VehicleSpec`, :class:`RoadSpec`, ...).
     """
 
     id: str
     description: str
     source: str
-    vehicle: dict
-    road: dict
-    actuator: dict
-    observation: dict
-    reward: dict
-    limits: dict
-    timing: dict
-    events: tuple
+    vehicle: VehicleSpec
+    road: RoadSpec
+    actuator: ActuatorSpec
+    observation: ObservationSpec
+    reward: RewardSpec
+    limits: LimitsSpec
+    timing: TimingSpec
 
     @property
     def frame_skip(self) -> int:
         """Physics steps per control step."""
-        return self.timing["physics_hz"] // self.timing["control_hz"]
+        return self.timing.physics_hz // self.timing.control_hz
 
     @property
     def max_episode_steps(self) -> int:
         """Control steps per episode."""
-        return int(round(self.timing["episode_seconds"] * self.timing["control_hz"]))
+        return int(round(self.timing.episode_seconds * self.timing.control_hz))
 
     @property
     def physics_dt(self) -> float:
         """Physics timestep [s]."""
-        return 1.0 / self.timing["physics_hz"]
+        return 1.0 / self.timing.physics_hz
 
     @property
     def control_dt(self) -> float:
         """Control period [s]."""
-        return 1.0 / self.timing["control_hz"]
-
-    def vehicle_factory(self):
-        """The preset function named by ``vehicle.preset``."""
-        from .. import presets
-
-        return getattr(presets, self.vehicle["preset"])
+        return 1.0 / self.timing.control_hz
 
 
 # --------------------------------------------------------------------------------------------------- file lookup
@@ -213,6 +294,11 @@ class _Checker:
                 where = f"{field}.{key}" if field else key
                 self.fail(where, f"is not a known key (allowed: {sorted(allowed)}){hint}")
 
+    def section(self, name: str, table: dict) -> dict:
+        """The section's keys checked against its dataclass, merged over its defaults."""
+        self.keys(name, table, DEFAULTS[name])
+        return _merge(DEFAULTS[name], table)
+
     def number(self, field, value, low=-math.inf, high=math.inf, unit="", *, low_open=False, integer=False):
         rule = f"in {'(' if low_open else '['}{low:g}, {high:g}]" if math.isfinite(high) else (
             f"{'>' if low_open else '>='} {low:g}")
@@ -258,11 +344,7 @@ def _wheeled_presets() -> tuple[str, ...]:
         from .. import presets
         from ..params import OneEighthCar
 
-        names = []
-        for name in presets.__all__:
-            if not isinstance(getattr(presets, name)(), OneEighthCar):
-                names.append(name)
-        _WHEELED_PRESETS = tuple(names)
+        _WHEELED_PRESETS = tuple(n for n in presets.__all__ if not isinstance(getattr(presets, n)(), OneEighthCar))
     return _WHEELED_PRESETS
 
 
@@ -277,7 +359,7 @@ def _merge(base: dict, override: dict) -> dict:
     return out
 
 
-def _vehicle(chk: _Checker, table: dict) -> dict:
+def _vehicle(chk: _Checker, table: dict) -> VehicleSpec:
     chk.keys("vehicle", table, DEFAULTS["vehicle"])
     if table.get("preset") is None:
         chk.fail("vehicle.preset", f"is required: one of {list(_wheeled_presets())}")
@@ -286,23 +368,20 @@ def _vehicle(chk: _Checker, table: dict) -> dict:
 
     vehicle = getattr(presets, preset)()
     scalar = {f.name for f in dataclasses.fields(vehicle) if isinstance(getattr(vehicle, f.name), (int, float))}
-    corner_fields = {"mu", "ks", "cs", "kt", "ct"}
     nested = any(not isinstance(getattr(vehicle, f.name), (int, float)) for f in dataclasses.fields(vehicle))
     params = table.get("params", {})
     chk.keys("vehicle.params", params, scalar)
-    for key, value in params.items():
-        chk.number(f"vehicle.params.{key}", value, 0.0)
+    params = {key: chk.number(f"vehicle.params.{key}", value, 0.0) for key, value in params.items()}
     try:
-        vehicle = dataclasses.replace(vehicle, **{k: float(v) for k, v in params.items()})
+        dataclasses.replace(vehicle, **params)
     except ParameterError as error:
         chk.fail("vehicle.params", f"gives an invalid vehicle: {error}")
     randomize = table.get("randomize", {})
-    chk.keys("vehicle.randomize", randomize, scalar | (corner_fields if nested else set()))
-    spread = {}
-    for key, value in randomize.items():
-        spread[key] = chk.number(f"vehicle.randomize.{key}", value, 0.0, 0.5,
-                                 "(relative half-range: the value is scaled by a uniform factor in [1 - r, 1 + r])")
-    return {"preset": preset, "params": dict(params), "randomize": spread}
+    chk.keys("vehicle.randomize", randomize, scalar | ({"mu", "ks", "cs", "kt", "ct"} if nested else set()))
+    spread = {key: chk.number(f"vehicle.randomize.{key}", value, 0.0, 0.5,
+                              "(relative half-range: the value is scaled by a uniform factor in [1 - r, 1 + r])")
+              for key, value in randomize.items()}
+    return VehicleSpec(preset=preset, params=params, randomize=spread)
 
 
 def _tracks(chk: _Checker, value):
@@ -311,13 +390,30 @@ def _tracks(chk: _Checker, value):
     return chk.number("road.tracks", value, 0.0, 1.0, "(cross-spectral ratio rho of the right track)")
 
 
-def _road(chk: _Checker, table: dict, episode_seconds: float) -> tuple[dict, tuple]:
-    chk.keys("road", table, DEFAULTS["road"])
-    road = _merge(DEFAULTS["road"], table)
+def _event(chk: _Checker, field: str, event: dict, dx: float, shortest: float) -> EventSpec:
+    chk.keys(field, event, _EVENT_KEYS)
+    kind = chk.choice(f"{field}.type", event.get("type"), EVENT_TYPES)
+    key = "depth" if kind == "Pothole" else "height"
+    other = "height" if key == "depth" else "depth"
+    if other in event:
+        chk.fail(f"{field}.{other}", f"does not apply to a {kind} (use {key})")
+    if key not in event:
+        chk.fail(f"{field}.{key}", f"is required for a {kind} [m]")
+    return EventSpec(
+        type=kind, probability=chk.number(f"{field}.probability", event.get("probability", 1.0), 0.0, 1.0),
+        amplitude=chk.span(f"{field}.{key}", event[key], 0.0, 1.0, "m", low_open=True),
+        length=chk.span(f"{field}.length", event.get("length", 1.0), 4 * dx, 100.0,
+                        f"m (at least 4 road grid steps of {dx:g} m)"),
+        start=chk.span(f"{field}.start", event.get("start", 0.5 * shortest), 0.0, 1e5,
+                       "m (from the start of the road; beyond an episode's road it is not met)"))
+
+
+def _road(chk: _Checker, table: dict, episode_seconds: float) -> RoadSpec:
+    road = chk.section("road", table)
     classes = road["classes"]
     if isinstance(classes, str):
         classes = [classes]
-    if not isinstance(classes, list) or not classes:
+    if not isinstance(classes, (list, tuple)) or not classes:
         chk.fail("road.classes", f"must be a non-empty list of ISO 8608 classes {list(_ROAD_CLASSES)}, "
                                  f"got {classes!r}")
     classes = tuple(chk.choice(f"road.classes[{i}]", c, _ROAD_CLASSES) for i, c in enumerate(classes))
@@ -330,117 +426,91 @@ def _road(chk: _Checker, table: dict, episode_seconds: float) -> tuple[dict, tup
         chk.fail("road.band", f"upper limit must be <= the grid's Nyquist frequency 1/(2 dx) = {0.5 / dx:g} "
                               f"cycle/m, got {band[1]:g}")
     events = road["events"]
-    if not isinstance(events, list):
+    if not isinstance(events, (list, tuple)):
         chk.fail("road.events", f"must be an array of tables ([[road.events]]), got {events!r}")
-    parsed = []
-    shortest = speed[0] * episode_seconds
-    for i, event in enumerate(events):
-        field = f"road.events[{i}]"
-        chk.keys(field, event, _EVENT_KEYS)
-        kind = chk.choice(f"{field}.type", event.get("type"), EVENT_TYPES)
-        key = "depth" if kind == "Pothole" else "height"
-        other = "height" if key == "depth" else "depth"
-        if other in event:
-            chk.fail(f"{field}.{other}", f"does not apply to a {kind} (use {key})")
-        if key not in event:
-            chk.fail(f"{field}.{key}", f"is required for a {kind} [m]")
-        prob = chk.number(f"{field}.probability", event.get("probability", 1.0), 0.0, 1.0)
-        amplitude = chk.span(f"{field}.{key}", event[key], 0.0, 1.0, "m", low_open=True)
-        length = chk.span(f"{field}.length", event.get("length", 1.0), 4 * dx, 100.0,
-                          f"m (at least 4 road grid steps of {dx:g} m)")
-        start = chk.span(f"{field}.start", event.get("start", 0.5 * shortest), 0.0, 1e5,
-                         "m (from the start of the road; beyond an episode's road it is not met)")
-        parsed.append(EventConfig(kind, prob, amplitude, length, start))
-    road.update(classes=classes, speed=speed, dx=dx, band=band, tracks=_tracks(chk, road["tracks"]), events=())
-    return road, tuple(parsed)
+    events = tuple(_event(chk, f"road.events[{i}]", e, dx, speed[0] * episode_seconds) for i, e in enumerate(events))
+    return RoadSpec(classes=classes, speed=speed, tracks=_tracks(chk, road["tracks"]), dx=dx, band=band,
+                    events=events)
 
 
-def _actuator(chk: _Checker, table: dict) -> dict:
-    chk.keys("actuator", table, DEFAULTS["actuator"])
-    act = _merge(DEFAULTS["actuator"], table)
+def _actuator(chk: _Checker, table: dict) -> ActuatorSpec:
+    act = chk.section("actuator", table)
     kind = chk.choice("actuator.type", act["type"], _ACTUATORS)
     if kind == "active":
         for key in ("c_min", "c_max"):
             if act[key] is not None:
                 chk.fail(f"actuator.{key}", "applies to type = 'semi_active' only")
-        act["force_limit"] = chk.number("actuator.force_limit", act["force_limit"], 0.0, 1e6, "N", low_open=True)
-        act["lag"] = chk.number("actuator.lag", act["lag"], 0.0, 1.0, "s (first-order lag time constant, 0: none)")
-    else:
-        if "force_limit" in table or "lag" in table:
-            chk.fail("actuator.force_limit" if "force_limit" in table else "actuator.lag",
-                     "applies to type = 'active' only")
-        for key in ("c_min", "c_max"):
-            if act[key] is None:
-                chk.fail(f"actuator.{key}", "is required for type = 'semi_active' [N s/m]")
-        act["c_min"] = chk.number("actuator.c_min", act["c_min"], 0.0, 1e6, "N s/m")
-        act["c_max"] = chk.number("actuator.c_max", act["c_max"], 0.0, 1e6, "N s/m")
-        if act["c_max"] <= act["c_min"]:
-            chk.fail("actuator.c_max", f"must be > c_min = {act['c_min']:g} N s/m, got {act['c_max']:g}")
-        act["force_limit"] = act["lag"] = None
-    return act
+        return ActuatorSpec(type=kind,
+                            force_limit=chk.number("actuator.force_limit", act["force_limit"], 0.0, 1e6, "N",
+                                                   low_open=True),
+                            lag=chk.number("actuator.lag", act["lag"], 0.0, 1.0,
+                                           "s (first-order lag time constant, 0: none)"))
+    if "force_limit" in table or "lag" in table:
+        key = "force_limit" if "force_limit" in table else "lag"
+        chk.fail(f"actuator.{key}", "applies to type = 'active' only")
+    for key in ("c_min", "c_max"):
+        if act[key] is None:
+            chk.fail(f"actuator.{key}", "is required for type = 'semi_active' [N s/m]")
+    c_min = chk.number("actuator.c_min", act["c_min"], 0.0, 1e6, "N s/m")
+    c_max = chk.number("actuator.c_max", act["c_max"], 0.0, 1e6, "N s/m")
+    if c_max <= c_min:
+        chk.fail("actuator.c_max", f"must be > c_min = {c_min:g} N s/m, got {c_max:g}")
+    return ActuatorSpec(type=kind, force_limit=None, lag=None, c_min=c_min, c_max=c_max)
 
 
-def _observation(chk: _Checker, table: dict) -> dict:
-    chk.keys("observation", table, DEFAULTS["observation"])
-    obs = _merge(DEFAULTS["observation"], table)
+def _observation(chk: _Checker, table: dict) -> ObservationSpec:
+    obs = chk.section("observation", table)
     signals = obs["signals"]
-    if not isinstance(signals, list) or not signals:
+    if not isinstance(signals, (list, tuple)) or not signals:
         chk.fail("observation.signals", f"must be a non-empty list drawn from {list(OBSERVATIONS)}, got {signals!r}")
     for i, name in enumerate(signals):
         chk.choice(f"observation.signals[{i}]", name, OBSERVATIONS)
     if len(set(signals)) != len(signals):
         chk.fail("observation.signals", f"must not repeat a signal, got {signals!r}")
-    obs["signals"] = tuple(signals)
-    obs["preview_distance"] = chk.number("observation.preview_distance", obs["preview_distance"], 0.0, 50.0, "m")
-    obs["preview_points"] = chk.number("observation.preview_points", obs["preview_points"], 0, 100, integer=True)
-    if (obs["preview_points"] > 0) != (obs["preview_distance"] > 0):
+    distance = chk.number("observation.preview_distance", obs["preview_distance"], 0.0, 50.0, "m")
+    points = chk.number("observation.preview_points", obs["preview_points"], 0, 100, integer=True)
+    if (points > 0) != (distance > 0):
         chk.fail("observation.preview_points", "and preview_distance must be both > 0 (a road preview) or both 0, "
-                                               f"got {obs['preview_points']} and {obs['preview_distance']:g} m")
-    obs["clip"] = chk.number("observation.clip", obs["clip"], 1.0, 1e3, "(bound of the scaled observation)")
-    return obs
+                                               f"got {points} and {distance:g} m")
+    clip = chk.number("observation.clip", obs["clip"], 1.0, 1e3, "(bound of the scaled observation)")
+    return ObservationSpec(signals=tuple(signals), preview_distance=distance, preview_points=points, clip=clip)
 
 
-def _reward(chk: _Checker, table: dict, actuator: dict, limits: dict) -> dict:
-    chk.keys("reward", table, DEFAULTS["reward"])
-    rew = _merge(DEFAULTS["reward"], table)
-    rew["weighting"] = chk.choice("reward.weighting", rew["weighting"], _WEIGHTINGS)
+def _reward(chk: _Checker, table: dict, actuator: ActuatorSpec, limits: LimitsSpec) -> RewardSpec:
+    rew = chk.section("reward", table)
+    values = {"weighting": chk.choice("reward.weighting", rew["weighting"], _WEIGHTINGS)}
     for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "tire_load", "force", "power", "action_rate"):
-        rew[key] = chk.number(f"reward.{key}", rew[key], 0.0, 1e6, "(weight)")
-    rew["travel_soft_limit"] = chk.number("reward.travel_soft_limit", rew["travel_soft_limit"], 0.0,
-                                          limits["bump_stop"], "m (at most limits.bump_stop)")
-    if actuator["type"] == "semi_active":
+        values[key] = chk.number(f"reward.{key}", rew[key], 0.0, 1e6, "(weight)")
+    values["travel_soft_limit"] = chk.number("reward.travel_soft_limit", rew["travel_soft_limit"], 0.0,
+                                             limits.bump_stop, "m (at most limits.bump_stop)")
+    if not actuator.active:
         for key in ("force", "power"):
-            if rew[key] > 0:
+            if values[key] > 0:
                 chk.fail(f"reward.{key}", "applies to type = 'active' actuators only (a semi-active damper only "
                                           "dissipates)")
-    return rew
+    return RewardSpec(**values)
 
 
-def _limits(chk: _Checker, table: dict) -> dict:
-    chk.keys("limits", table, DEFAULTS["limits"])
-    lim = _merge(DEFAULTS["limits"], table)
-    lim["bump_stop"] = chk.number("limits.bump_stop", lim["bump_stop"], 0.0, 1.0, "m", low_open=True)
-    lim["terminate"] = chk.boolean("limits.terminate", lim["terminate"])
-    lim["penalty"] = chk.number("limits.penalty", lim["penalty"], 0.0, 1e9)
-    return lim
+def _limits(chk: _Checker, table: dict) -> LimitsSpec:
+    lim = chk.section("limits", table)
+    return LimitsSpec(bump_stop=chk.number("limits.bump_stop", lim["bump_stop"], 0.0, 1.0, "m", low_open=True),
+                      terminate=chk.boolean("limits.terminate", lim["terminate"]),
+                      penalty=chk.number("limits.penalty", lim["penalty"], 0.0, 1e9))
 
 
-def _timing(chk: _Checker, table: dict) -> dict:
-    chk.keys("timing", table, DEFAULTS["timing"])
-    tim = _merge(DEFAULTS["timing"], table)
-    tim["physics_hz"] = chk.number("timing.physics_hz", tim["physics_hz"], 100, 20000, "Hz", integer=True)
-    tim["control_hz"] = chk.number("timing.control_hz", tim["control_hz"], 1, tim["physics_hz"], "Hz",
-                                   integer=True)
-    if tim["physics_hz"] % tim["control_hz"]:
-        chk.fail("timing.control_hz", f"must divide physics_hz = {tim['physics_hz']} Hz (a whole number of physics "
-                                      f"steps per control step), got {tim['control_hz']}")
-    tim["episode_seconds"] = chk.number("timing.episode_seconds", tim["episode_seconds"], 0.0, 3600.0, "s",
-                                        low_open=True)
-    steps = tim["episode_seconds"] * tim["control_hz"]
+def _timing(chk: _Checker, table: dict) -> TimingSpec:
+    tim = chk.section("timing", table)
+    physics = chk.number("timing.physics_hz", tim["physics_hz"], 100, 20000, "Hz", integer=True)
+    control = chk.number("timing.control_hz", tim["control_hz"], 1, physics, "Hz", integer=True)
+    if physics % control:
+        chk.fail("timing.control_hz", f"must divide physics_hz = {physics} Hz (a whole number of physics steps per "
+                                      f"control step), got {control}")
+    seconds = chk.number("timing.episode_seconds", tim["episode_seconds"], 0.0, 3600.0, "s", low_open=True)
+    steps = seconds * control
     if abs(steps - round(steps)) > 1e-9 * max(steps, 1.0) or round(steps) < 1:
-        chk.fail("timing.episode_seconds", f"must be a whole number (>= 1) of control periods of "
-                                           f"{1 / tim['control_hz']:g} s, got {tim['episode_seconds']:g}")
-    return tim
+        chk.fail("timing.episode_seconds", f"must be a whole number (>= 1) of control periods of {1 / control:g} s, "
+                                           f"got {seconds:g}")
+    return TimingSpec(physics_hz=physics, control_hz=control, episode_seconds=seconds)
 
 
 def validate(raw: dict, source: str = "<spec>") -> EnvConfig:
@@ -465,11 +535,10 @@ def validate(raw: dict, source: str = "<spec>") -> EnvConfig:
     timing = _timing(chk, raw.get("timing", {}))
     limits = _limits(chk, raw.get("limits", {}))
     actuator = _actuator(chk, raw.get("actuator", {}))
-    road, events = _road(chk, raw.get("road", {}), timing["episode_seconds"])
     return EnvConfig(id=spec_id, description=description, source=source, vehicle=_vehicle(chk, raw.get("vehicle", {})),
-                     road=road, actuator=actuator, observation=_observation(chk, raw.get("observation", {})),
-                     reward=_reward(chk, raw.get("reward", {}), actuator, limits), limits=limits, timing=timing,
-                     events=events)
+                     road=_road(chk, raw.get("road", {}), timing.episode_seconds), actuator=actuator,
+                     observation=_observation(chk, raw.get("observation", {})),
+                     reward=_reward(chk, raw.get("reward", {}), actuator, limits), limits=limits, timing=timing)
 
 
 def read_spec(spec) -> tuple[dict, str]:

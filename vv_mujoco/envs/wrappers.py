@@ -31,9 +31,9 @@ class RelativeToPassive(gym.Wrapper):
         base = env.unwrapped
         if not isinstance(base, SuspensionEnv):
             raise ParameterError(f"RelativeToPassive wraps a vv_mujoco SuspensionEnv, got {type(base).__name__}")
-        if base.config.vehicle["randomize"]:
+        if base.config.vehicle.randomize:
             raise ParameterError("RelativeToPassive needs a spec without vehicle.randomize (got "
-                                 f"{base.config.vehicle['randomize']}): the passive twin would drive another car")
+                                 f"{base.config.vehicle.randomize}): the passive twin would drive another car")
         self.twin = SuspensionEnv(base.config, episode_metrics=False)
         self._passive = make_policy("passive", self.twin)
         self._twin_obs = None
