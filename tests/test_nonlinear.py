@@ -110,23 +110,25 @@ def test_stick_slip_laws_run_at_the_finer_default_timestep():
 
 def test_friction_and_mr_forces_are_the_documented_bi_viscous_law():
     """Asserts MuJoCo's friction and MR actuators give -clip(c_pre v, -F, F) at speeds below and above the yield
-    speed, the MR yield force set by the command current through the force range, and restored after a run."""
+    speed, the MR yield force set by the command current through the force range of a run's own model copy, and
+    the plant's model untouched by a commanded run."""
     import mujoco
     car = vv.QuarterCar(**{**BASE, "damper": Damper(friction=150.0, friction_speed=0.02),
                            "semi_active": MRDamper(alpha=400.0, i_max=2.0, yield_off=50.0, preyield=1e4)})
     sim = vv.Simulator(car, vv.roads.CosineBump(0.01, 1.0), 10.0, timestep=2.5e-4)
-    plant, model = sim.plant, sim.plant.model
+    plant = sim.plant
+    model = plant.command_model()
     data = mujoco.MjData(model)
     friction, mr = model.actuator("damper_friction").id, model.actuator("damper_mr").id
     for current, yield_mr in ((0.0, 50.0), (1.0, 450.0), (5.0, 850.0)):  # 5 A is clipped to i_max = 2 A
-        plant.apply_command(data, [current])
+        plant.apply_command(model, data, [current])
         for v in (-0.5, -0.01, 0.004, 0.3):
             data.qvel[:] = [v, 0.0]  # travel rate = body velocity with the wheel at rest
             mujoco.mj_forward(model, data)
             assert data.actuator_force[friction] == pytest.approx(-np.clip(7500.0 * v, -150.0, 150.0), rel=1e-12)
             assert data.actuator_force[mr] == pytest.approx(-np.clip(1e4 * v, -yield_mr, yield_mr), rel=1e-12)
     sim.run(0.01, command=lambda t, state: [2.0])
-    assert tuple(model.actuator_forcerange[mr]) == (-50.0, 50.0)
+    assert tuple(plant.model.actuator_forcerange[mr]) == (-50.0, 50.0)
 
 
 def test_friction_loop_dissipates_four_f0_a():

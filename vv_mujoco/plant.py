@@ -408,7 +408,7 @@ class Stepper:
         self.datas = [mujoco.MjData(model) for _ in range(max(1, nthread))]
         self.control_spec = mujoco.mjtState.mjSTATE_CTRL.value
         if self.plants[0].tire == "contact":
-            self.control_spec |= (mujoco.mjtState.mjSTATE_QFRC_APPLIED | mujoco.mjtState.mjSTATE_MOCAP_POS).value
+            self.control_spec |= int(mujoco.mjtState.mjSTATE_QFRC_APPLIED) | int(mujoco.mjtState.mjSTATE_MOCAP_POS)
         self.control_size = mujoco.mj_stateSize(model, self.control_spec)
         self.state_size = self.plants[0].initial_state.size
         self._rollout = mujoco.rollout.Rollout(nthread=nthread)

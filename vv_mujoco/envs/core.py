@@ -45,12 +45,12 @@ class SignalMap:
     def ncolumns(self) -> int:
         return len(self._columns)
 
-    def add(self, name: str, addresses, scale, offset) -> np.ndarray:
-        """Add one column per sensor address (per corner); returns the new columns' indices."""
+    def add(self, name: str, addresses, scale, offset) -> slice:
+        """Add one column per sensor address (per corner); returns the slice of the new columns."""
         first = len(self._columns)
         for i, address in enumerate(np.atleast_1d(addresses)):
             self._columns.append((name, int(address), i, scale, offset))
-        return np.arange(first, len(self._columns))
+        return slice(first, len(self._columns))
 
     @staticmethod
     def _value(plant: Plant, value, i: int) -> float:
@@ -141,6 +141,14 @@ class Cars:
         self.returns = np.zeros(n)
         self.strikes = np.zeros(n, dtype=int)
         self.obs = np.zeros((n, self.observation.size), dtype=np.float32)
+        ncol = self.signals.ncolumns
+        self.work = {"Z": np.empty((n, self.fs, ncol)), "Zsq": np.empty((n, self.fs, ncol)),
+                     "fout": np.empty((n, 1, self.fs + order)), "terms": np.empty((n, 1, len(TERMS))),
+                     "raw": np.empty((n, self.observation.size)), "clip": np.empty(n * nc).reshape(n, nc)}
+        self.b3 = self.b[:, None, :]
+        self.reference = np.zeros((n, plant.model.nq + plant.model.nv))  # equilibrium positions, zero velocities
+        self.FT = np.ascontiguousarray(self.filter.matrix.T) if self.filter is not None else None
+        self.act_cols = _columns(self.act_u)
 
     def _bind(self, i: int, plant: Plant) -> None:
         """Make ``plant`` car ``i``'s (its model in the stepper, its signal maps and equilibrium)."""
@@ -149,6 +157,7 @@ class Cars:
         self.M[i], self.b[i] = self.signals.matrices(plant)
         self.obs_offsets[i] = self.observation.offsets(plant)
         self.q_eq[i] = plant.q_eq
+        self.reference[i, :plant.model.nq] = plant.q_eq
         self.low[i], self.high[i] = plant.model.actuator_ctrlrange[self.act_u].T
         self.gain[i], self.offset[i] = 0.5 * (self.high[i] - self.low[i]), 0.5 * (self.high[i] + self.low[i])
         self.cs[i] = 0.0 if self.active else [c.cs for c in plant.layout.corners]
@@ -180,8 +189,8 @@ class Cars:
         self.returns[i] = 0.0
         self.strikes[i] = 0
         sensors = plant.sensors_at(plant.initial_state, self.control[i, 0, :plant.model.nu])
-        self._observe(np.array([i]), np.matmul(sensors[None, None], self.M[i:i + 1])[:, 0] + self.b[i:i + 1],
-                      plant.initial_state[None])
+        self._observe(slice(i, i + 1), np.matmul(sensors[None, None], self.M[i:i + 1])[:, 0] + self.b[i:i + 1],
+                      plant.initial_state[None], self.work)
         return self.obs[i], episode.info
 
     # --------------------------------------------------------------------------------------------------- step
@@ -189,7 +198,12 @@ class Cars:
         """Controls (m, nc) of actions (m, nc) in [-1, 1] (clipped), mapped linearly onto the actuators'
         ``ctrlrange``: forces [N], or damping controls ``c - cs`` [N s/m]. Records the actions (observation,
         action-rate term) of the cars ``cars`` (default all)."""
-        cars = slice(None) if cars is None else cars
+        if cars is None:
+            if self.reward.w_rate:
+                np.copyto(self.previous, self.action)
+            np.minimum(np.maximum(actions, -1.0, out=self.action), 1.0, out=self.action)
+            out = np.multiply(self.action, self.gain, out=self.work["clip"])
+            return np.add(out, self.offset, out=out)
         self.previous[cars] = self.action[cars]
         self.action[cars] = np.clip(actions, -1.0, 1.0)
         return self.action[cars] * self.gain[cars] + self.offset[cars]
@@ -215,41 +229,49 @@ class Cars:
         """
         together = cars is None or (len(cars) == self.n and (self.k == self.k[0]).all())
         sel = slice(None) if together else np.asarray(cars)
+        m = self.n if together else sel.size
         x0, sensors, states = self._step(commands, sel, together)
-        Z = np.matmul(sensors, self.M[sel]) + self.b[sel][:, None, :]
+        work = {key: buffer[:m] for key, buffer in self.work.items()} if m < self.n else self.work
+        Z = np.matmul(sensors, self.M if together else self.M[sel], out=work["Z"])
+        Z += self.b3 if together else self.b3[sel]
         weighted = None
         fs = self.fs
         if self.filter is not None:
-            fbuf = self.fbuf[sel]
-            fbuf[:, :fs] = Z[:, :, self.reward.cg[0]]
-            out = np.matmul(fbuf[:, None, :], self.filter.matrix.T)[:, 0]  # per car: bits independent of n
+            fbuf = self.fbuf if together else self.fbuf[sel]
+            fbuf[:, :fs] = Z[:, :, self.reward.cg.start]
+            out = np.matmul(fbuf[:, None, :], self.FT, out=work["fout"])[:, 0]  # per car: bits independent of n
             fbuf[:, fs:] = out[:, fs:]
-            self.fbuf[sel] = fbuf
+            if not together:
+                self.fbuf[sel] = fbuf
             weighted = out[:, :fs]
         rate = self.action[sel] - self.previous[sel] if self.reward.w_rate else None
-        terms = self.reward.terms(Z, weighted, rate)
-        strike, travel_max = self.reward.strikes(Z)
-        diverged = self._diverged(x0, states[:, -1], self.q_eq[sel])
-        terminate = diverged | (strike & self.config.limits.terminate)
-        k = self.k[sel]
-        penalty = TERMS.index("penalty")
-        terms[:, penalty] = np.where(strike | diverged, self.reward.penalty * np.where(terminate, 1 + self.nctl - k, 1),
-                                     0.0)
-        terms[diverged, :penalty] = 0.0
-        self.strikes[sel] += strike | diverged
-        accel = weighted if weighted is not None else Z[:, :, self.reward.cg[0]]
-        accel_rms = np.sqrt((accel * accel).sum(axis=1) / fs)
-        accel_rms[diverged] = 0.0
-        travel_max[diverged] = math.inf
-        live = ~diverged
-        index = np.arange(self.n)[sel]
-        self._observe(index[live], Z[live, -1], states[live, -1])
-        reward = -terms[:, 0]
-        for j in range(1, len(TERMS)):  # left to right, as a sum of the negated terms is
-            reward = reward - terms[:, j]
+        terms, accel_sq, travel_sq = self.reward.terms(Z, weighted, rate, work)
+        strike = travel_sq > 1.0
+        diverged = self._diverged(x0, states[:, -1], self.reference if together else self.reference[sel])
+        k = self.k if together else self.k[sel]
+        terminate = diverged
+        if (strike | diverged).any():
+            terminate = diverged | (strike & self.config.limits.terminate)
+            penalty = self.reward.index["penalty"]
+            terms[:, penalty] = np.where(strike | diverged, self.reward.penalty * np.where(terminate, 1 + self.nctl - k,
+                                                                                             1), 0.0)
+            terms[np.ix_(diverged, self.reward.costs)] = 0.0
+            accel_sq[diverged], travel_sq[diverged] = 0.0, math.inf
+            self.strikes[sel] += strike | diverged
+            live = ~diverged
+            self._observe(np.arange(self.n)[sel][live], Z[live, -1], states[live, -1], work)
+        else:
+            self._observe(sel, Z[:, -1], states[:, -1], work)
+        reward = np.cumsum(np.negative(terms), axis=1)[:, -1]  # left to right: the sum of the negated terms
         self.returns[sel] += reward
-        return {"terms": terms, "reward": reward, "accel_rms": accel_rms, "travel_max": travel_max, "strike": strike,
+        return {"terms": terms, "reward": reward, "accel_sq": accel_sq, "travel_sq": travel_sq, "strike": strike,
                 "diverged": diverged, "terminated": terminate, "truncated": (k >= self.nctl) & ~terminate}
+
+    def step_values(self, outcome: dict) -> dict:
+        """The per-step info values of an :meth:`advance` outcome: r.m.s. of the comfort signal over the period
+        (``accel_rms_step`` [m/s^2]) and the largest travel (``travel_max`` [m]), per car stepped."""
+        return {"accel_rms_step": np.sqrt(outcome["accel_sq"] / self.fs),
+                "travel_max": np.sqrt(outcome["travel_sq"]) * self.reward.x_stop}
 
     def _step(self, commands: np.ndarray, sel, together: bool):
         """The rollout of one control period of the cars ``sel``: its start states, and the period's sensors and
@@ -264,8 +286,8 @@ class Cars:
             else:
                 ctrl, states, sensors = self.chunk
                 ctrl[:] = self.control[:, span]
-            ctrl[:, :, self.act_u] = commands[:, None, :]
-            self.stepper.advance(np.ascontiguousarray(x0), ctrl, states, sensors)
+            ctrl[:, :, self.act_cols] = commands[:, None, :]
+            self.stepper.advance(x0 if x0.flags.c_contiguous else np.ascontiguousarray(x0), ctrl, states, sensors)
             if self.n > 1:
                 self.control[:, span], self.states[:, span], self.sensors[:, span] = ctrl, states, sensors
         else:
@@ -283,27 +305,21 @@ class Cars:
         self.k[sel] += 1
         return x0, sensors, states
 
-    def _diverged(self, x0: np.ndarray, last: np.ndarray, q_eq: np.ndarray) -> np.ndarray:
+    def _diverged(self, x0: np.ndarray, last: np.ndarray, reference: np.ndarray) -> np.ndarray:
         """Per car, from the period's start and last states: not finite, a displacement or velocity beyond DIVERGED
-        from equilibrium, or a state MuJoCo reset after a bad position, velocity or acceleration (its time fell
-        behind: a reset sets it to 0, and nothing brings a blow-up back within range in one period)."""
-        nq, nv = self.plants[0].model.nq, self.plants[0].model.nv
-        drift = np.abs(last[:, 1:1 + nq] - q_eq).max(axis=1)
-        speed = np.abs(last[:, 1 + nq:1 + nq + nv]).max(axis=1)
-        behind = last[:, 0] < x0[:, 0] + (self.fs - 0.5) * self.physics_dt
-        return ~(np.maximum(drift, speed) <= DIVERGED) | behind
+        from equilibrium (``reference``: positions at equilibrium, zero velocities), or a state MuJoCo reset after a
+        bad position, velocity or acceleration (its time fell behind: a reset sets it to 0, and nothing brings a
+        blow-up back within range in one period)."""
+        away = np.abs(last[:, 1:1 + reference.shape[1]] - reference).max(axis=1)
+        return ~(away <= DIVERGED) | (last[:, 0] < x0[:, 0] + (self.fs - 0.5) * self.physics_dt)
 
-    def _observe(self, cars: np.ndarray, Z: np.ndarray, state: np.ndarray) -> None:
-        if cars.size == 0:
-            return
+    def _observe(self, cars, Z: np.ndarray, state: np.ndarray, work: dict) -> None:
+        """Write the observations of ``cars`` (a slice or indices) from the period's last signal row and state."""
         k = self.k[cars]
-        inputs = {"speed": self.speed[cars], "action": self.action[cars], "road": self.road_now[cars, k],
-                  "preview": self.preview[cars, k]}
-        if self.filter is not None:
-            inputs["filter"] = self.fbuf[cars, self.fs:]
-        out = np.empty((cars.size, self.observation.size), dtype=np.float32)
-        self.observation.build(out, Z, state, self.obs_offsets[cars], inputs)
-        self.obs[cars] = out
+        self.observation.build(self.obs, cars, work["raw"][:Z.shape[0]], Z, state, self.obs_offsets[cars],
+                               speed=self.speed[cars], action=self.action[cars], road=self.road_now[cars, k],
+                               preview=self.preview[cars, k],
+                               filter=self.fbuf[cars, self.fs:] if self.filter is not None else None)
 
     # --------------------------------------------------------------------------------------------------- records
     def trajectory(self, i: int):
@@ -331,6 +347,16 @@ class Cars:
 
     def close(self) -> None:
         self.stepper.close()
+
+
+def _columns(index: np.ndarray):
+    """A slice equal to the index array ``index`` when it is an arithmetic progression (a view, not a copy), else
+    ``index``."""
+    index = np.asarray(index, dtype=int)
+    step = int(index[1] - index[0]) if index.size > 1 else 1
+    if step > 0 and np.array_equal(index, index[0] + step * np.arange(index.size)):
+        return slice(int(index[0]), int(index[-1]) + 1, step)
+    return index
 
 
 def _preview(road: RoadInput, layout, speed: Speed, t_ctl: np.ndarray, distance: float, points: int) -> np.ndarray:

@@ -94,28 +94,31 @@ class Observation:
                 names += [element(f"preview{j}", c) for j in range(1, spec.preview_points + 1)]
             units += [("m", SCALE["road"])] * (len(names) - start)
             parts.append(("preview", slice(start, len(names)), None))
-        self.names, self.units, self.size, self._parts = tuple(names), tuple(units), len(names), parts
+        self.names, self.units, self.size, self._parts = tuple(names), tuple(units), len(names), _merged(parts)
 
     def offsets(self, plant) -> np.ndarray:
         """The state part's offsets: the twin's coordinates at equilibrium and zero rates, (2 nq,)."""
         nq = len(plant.coordinates)
         return np.concatenate([plant.q_eq[plant.coord_q], np.zeros(nq)])
 
-    def build(self, out: np.ndarray, Z: np.ndarray, state: np.ndarray, offsets: np.ndarray, inputs: dict) -> None:
-        """Write the observations of a batch of cars into ``out`` (n, size) float32.
+    def build(self, out: np.ndarray, cars, raw: np.ndarray, Z: np.ndarray, state: np.ndarray, offsets: np.ndarray,
+              **inputs) -> None:
+        """Write the observations of the cars ``cars`` (a slice or indices of ``out``'s rows) into ``out`` (n, size)
+        float32.
 
         Parameters
         ----------
-        Z : (n, ncolumns) float
-            The signal map's row at the last physics step of the control period.
-        state : (n, nstate) float
-            The state at the control instant; ``offsets`` (n, 2 nq) its equilibrium (:meth:`offsets`).
-        inputs : dict
-            ``speed`` (n,) [m/s], ``action`` (n, nc), ``filter`` (n, order) the Wk filter's state, ``road`` (n, nc)
-            the road under each corner [m] and ``preview`` (n, nc x points) the heights ahead [m] (the keys the
-            spec's signals use).
+        raw : (m, size) float
+            A work buffer.
+        Z : (m, ncolumns) float
+            The signal map's row at the last physics step of the control period, per car.
+        state : (m, nstate) float
+            The state at the control instant; ``offsets`` (m, 2 nq) its equilibrium (:meth:`offsets`).
+        **inputs
+            ``speed`` (m,) [m/s], ``action`` (m, nc), ``filter`` (m, order) the Wk filter's state, ``road`` (m, nc)
+            the road under each corner [m] and ``preview`` (m, nc x points) the heights ahead [m] (what the spec's
+            signals use).
         """
-        raw = np.empty(out.shape)
         for kind, where, extra in self._parts:
             if kind == "sensed":
                 raw[:, where] = Z[:, extra]
@@ -130,4 +133,18 @@ class Observation:
                 raw[:, where] = (state[:, index] - offsets) * scale
             else:  # road, preview
                 raw[:, where] = inputs[kind] * SCALE["road"]
-        np.clip(raw, -self.clip, self.clip, out=out)
+        np.minimum(np.maximum(raw, -self.clip, out=raw), self.clip, out=raw)
+        out[cars] = raw
+
+
+def _merged(parts: list) -> list:
+    """Consecutive sensed parts whose signal columns follow each other, as one part (one copy per observation)."""
+    out = []
+    for part in parts:
+        last = out[-1] if out else None
+        if (last and last[0] == part[0] == "sensed" and last[1].stop == part[1].start
+                and last[2].stop == part[2].start):
+            out[-1] = ("sensed", slice(last[1].start, part[1].stop), slice(last[2].start, part[2].stop))
+        else:
+            out.append(part)
+    return out

@@ -51,6 +51,7 @@ class Reward:
         rew, limits, act = config.reward, config.limits, config.actuator
         nc, fs = plant.nc, config.frame_skip
         self.index = {name: i for i, name in enumerate(TERMS)}
+        self.costs = np.array([i for name, i in self.index.items() if name != "penalty"])  # zeroed on a divergence
         self.x_stop, self.fs, self.nc = limits.bump_stop, fs, nc
         self.weighted = rew.weighting == "Wk"
         cg = plant.s_accel.start + 2
@@ -90,8 +91,9 @@ class Reward:
             g[columns, self.index[term]] = weight
         self.G = np.ascontiguousarray(np.tile(g, (self.fs, 1)))
 
-    def terms(self, Z: np.ndarray, weighted: np.ndarray | None, action_change: np.ndarray | None) -> np.ndarray:
-        """The cost terms (n, len(TERMS)) of a batch of control periods, before the penalty.
+    def terms(self, Z: np.ndarray, weighted: np.ndarray | None, action_change: np.ndarray | None, work: dict):
+        """The cost terms (n, len(TERMS)) of a batch of control periods, before the penalty; with the sum of squares of
+        the comfort signal over each period (n,) and the largest squared travel over the bump stop (n,).
 
         Parameters
         ----------
@@ -101,11 +103,18 @@ class Reward:
             The Wk-weighted CG acceleration of each step [m/s^2] (None without the weighting).
         action_change : (n, nc) float or None
             ``a - a_prev`` of each car (None when the action-rate term is off).
+        work : dict
+            Buffers ``Zsq`` (like ``Z``) and ``terms`` (n, 1, len(TERMS)).
         """
         n = Z.shape[0]
-        out = np.matmul((Z * Z).reshape(n, 1, -1), self.G)[:, 0]  # one product per car: bits independent of n
+        Zsq = np.multiply(Z, Z, out=work["Zsq"])
+        out = np.matmul(Zsq.reshape(n, 1, -1), self.G, out=work["terms"])[:, 0]  # per car: bits independent of n
         if self.weighted:
-            out[:, self.index["comfort"]] = self.w_comfort * (weighted * weighted).sum(axis=1)
+            accel_sq = np.einsum("ij,ij->i", weighted, weighted)
+            out[:, self.index["comfort"]] = self.w_comfort * accel_sq
+        else:
+            accel_sq = Zsq[:, :, self.cg.start].sum(axis=1)
+        travel_sq = Zsq[:, :, self.travel].max(axis=(1, 2))
         if self.soft > 0.0:
             e = np.maximum(np.abs(Z[:, :, self.travel]) - self.soft, 0.0) / (1.0 - self.soft)
             out[:, self.index["travel"]] = self.w_travel * (e * e).sum(axis=(1, 2))
@@ -114,10 +123,4 @@ class Reward:
                 axis=(1, 2))
         if action_change is not None:
             out[:, self.index["action_rate"]] = self.w_rate * (action_change * action_change).sum(axis=1)
-        return out
-
-    def strikes(self, Z: np.ndarray) -> np.ndarray:
-        """Whether each period's travel passed the bump stop at some physics step, (n,) bool; and the largest
-        travel of the period [m], (n,)."""
-        travel = np.abs(Z[:, :, self.travel]).max(axis=(1, 2))
-        return travel > 1.0, travel * self.x_stop
+        return out, accel_sq, travel_sq

@@ -105,10 +105,11 @@ class NativeVecEnv(VecEnv):
         rewards = (plain - outcome["reward"][n:] if self.relative else plain).astype(np.float32)
         dones = outcome["terminated"][:n] | outcome["truncated"][:n]
         obs = self.cars.obs[:n].copy()
+        values = self.cars.step_values(outcome)
         infos = []
         self._lengths += 1
         for i in range(n):
-            info = step_info(outcome, i)
+            info = step_info(outcome, values, i)
             if self.relative:
                 info["reward_passive"] = float(outcome["reward"][n + i])
             terminated, truncated = bool(outcome["terminated"][i]), bool(outcome["truncated"][i])

@@ -145,11 +145,13 @@ class UnitBox(spaces.Box):
         return self.np_random.uniform(self._bounds[0], self._bounds[1], self.shape).astype(self.dtype)
 
 
-def step_info(outcome: dict, i: int) -> dict:
-    """The info dict of car ``i`` of a :meth:`Cars.advance` outcome (every step's keys)."""
-    terms = outcome["terms"][i]
-    info = {f"reward_{name}": -float(value) for name, value in zip(TERMS, terms)}
-    info.update(accel_rms_step=float(outcome["accel_rms"][i]), travel_max=float(outcome["travel_max"][i]),
+_INFO_KEYS = tuple(f"reward_{name}" for name in TERMS)
+
+
+def step_info(outcome: dict, values: dict, i: int) -> dict:
+    """The info dict of car ``i`` (a row) of a :meth:`Cars.advance` outcome and its :meth:`Cars.step_values`."""
+    info = dict(zip(_INFO_KEYS, (-outcome["terms"][i]).tolist()))
+    info.update(accel_rms_step=float(values["accel_rms_step"][i]), travel_max=float(values["travel_max"][i]),
                 bump_stop_strike=bool(outcome["strike"][i]), diverged=bool(outcome["diverged"][i]))
     return info
 
@@ -287,7 +289,7 @@ class SuspensionEnv(gym.Env):
         if self._needs_reset:
             raise gym.error.ResetNeeded("call reset() before step() (the episode has ended)")
         outcome = self.cars.advance(controls)
-        info = step_info(outcome, 0)
+        info = step_info(outcome, self.cars.step_values(outcome), 0)
         reward = float(outcome["reward"][0])
         terminated, truncated = bool(outcome["terminated"][0]), bool(outcome["truncated"][0])
         if terminated or truncated:

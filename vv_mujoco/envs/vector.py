@@ -114,10 +114,10 @@ class SuspensionVectorEnv(gym.vector.VectorEnv):
             terminated[stepping], truncated[stepping] = outcome["terminated"], outcome["truncated"]
             mask = np.zeros(n, dtype=bool)
             mask[stepping] = True
+            extra = self.cars.step_values(outcome)
             for j, key in enumerate(_STEP_KEYS):
                 values = np.zeros(n)
-                values[stepping] = -outcome["terms"][:, j] if j < len(TERMS) else outcome[
-                    "accel_rms" if key == "accel_rms_step" else "travel_max"]
+                values[stepping] = -outcome["terms"][:, j] if j < len(TERMS) else extra[key]
                 infos[key], infos[f"_{key}"] = values, mask
             for key, name in zip(_FLAG_KEYS, ("strike", "diverged")):
                 values = np.zeros(n, dtype=bool)
