@@ -1,0 +1,30 @@
+"""Analysis and design tools of Jazar & Marzbani, *Vehicle Vibrations* (Springer 2024), one module per concept.
+
+* :mod:`~vv_mujoco.design.families`: the 1/8 car over ``(wn, zeta)`` and the quarter car over ``(ks, cs)``,
+  vectorized over designs (closed-form FRFs and state spaces).
+* :mod:`~vv_mujoco.design.rms`: RMS optimization under a road spectrum (§8.4, §9): design charts, the comfort-optimal
+  damping, the optimal design curve (least RMS acceleration for each RMS travel), white-velocity closed forms.
+* :mod:`~vv_mujoco.design.time_response`: the same on a bump, peak acceleration against peak travel (§8.5).
+* :mod:`~vv_mujoco.design.invariant`: natural and invariant frequencies of the quarter car (§9.4).
+* :mod:`~vv_mujoco.design.absorber`: Frahm's absorber with Den Hartog's tuning (§9.5), and the M, C, K of body +
+  absorber, quarter car + absorber and quarter car + seat (Example 37).
+* :mod:`~vv_mujoco.design.flat_ride`: flat ride tuning of the bicycle car (ch. 13): uncoupling, dynamic index,
+  Olley's rules, the catch-up of the rear and the flat-ride speed, linear and (simulated) nonlinear dampers.
+* :mod:`~vv_mujoco.design.springs`: spring and damper calculators (ch. 1 and 4).
+* :mod:`~vv_mujoco.design.figures`: the charts (matplotlib, imported only there); :mod:`~vv_mujoco.design.cli`: the
+  ``vv-mujoco design`` commands.
+
+The generic n-DOF tools are in :mod:`vv_mujoco.mdof` and the chapter-6 one-DOF additions (Coulomb friction, ramp and
+polynomial inputs, exact settling time, step identification) in :mod:`vv_mujoco.sdof`. Everything here but
+:func:`~vv_mujoco.design.flat_ride.simulated_residual_pitch` is analytic and never imports MuJoCo. SI units; the sign
+convention of :mod:`vv_mujoco.params`.
+"""
+
+from . import families, rms
+from .families import OneEighthFamily, QuarterCarFamily
+from .rms import (DesignChart, DesignCurve, comfort_optimal_damping, design_chart, design_curve, grid_design_curve,
+                  quarter_car_white_variances, white_velocity_intensity, white_velocity_road)
+
+__all__ = ["families", "rms", "OneEighthFamily", "QuarterCarFamily", "DesignChart", "DesignCurve", "design_chart",
+           "design_curve", "grid_design_curve", "comfort_optimal_damping", "quarter_car_white_variances",
+           "white_velocity_intensity", "white_velocity_road"]
