@@ -51,3 +51,36 @@ def steady_rms(t, y, period, eigenvalues, window):
     measured = t[m:m + n]
     transient = np.column_stack([f(measured) for f in basis]) @ coef
     return float(np.sqrt(np.mean((y[m:m + n] - transient) ** 2)))
+
+
+def sine_dwell(vehicle, freqs_hz, outputs, *, amplitude, duration, fit_from, timestep, speed=10.0):
+    """Complex FRFs per metre of road from MuJoCo sine dwells, one batched rollout over the frequencies.
+
+    The approach of ``vv_mujoco.validate.check_frf`` on shorter records: each output is fitted over
+    ``[fit_from, duration]`` [s] by least squares on ``[cos wt, sin wt, 1]`` plus the free modes of MuJoCo's own
+    linearization (``Simulator.eigenvalues``), so the transient need not have died out. The road is
+    ``amplitude sin(2 pi f x / v)``, i.e. ``amplitude sin(w t)`` under the front corner.
+    """
+    import vv_mujoco as vv
+
+    sim = vv.Simulator(vehicle, lambda x: np.zeros_like(np.asarray(x, dtype=float)), speed, timestep=timestep)
+    lam = sim.eigenvalues()
+    lam = lam[lam.imag >= 0]
+    runs = sim.run_batch(duration, roads=[vv.roads.Sine(amplitude, speed / f) for f in freqs_hz])
+    result = {name: np.empty(len(freqs_hz), dtype=complex) for name in outputs}
+    for run, f in zip(runs, freqs_hz):
+        keep = run.t >= fit_from
+        t = run.t[keep]
+        tau = t - fit_from
+        w = 2 * np.pi * f
+        columns = [np.cos(w * t), np.sin(w * t), np.ones_like(t)]
+        for mode in lam:
+            if mode.real * tau[-1] > -30:
+                decay = np.exp(mode.real * tau)
+                columns += [decay * np.cos(mode.imag * tau), decay * np.sin(mode.imag * tau)]
+        basis = np.column_stack(columns)
+        for name in outputs:
+            coef, *_ = np.linalg.lstsq(basis, run.output(name)[keep], rcond=None)
+            result[name][list(freqs_hz).index(f)] = (coef[0] - 1j * coef[1]) / (-1j * amplitude)
+        assert run.in_contact.all()
+    return result
