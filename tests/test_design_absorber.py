@@ -69,17 +69,17 @@ def test_each_fixed_point_damping_makes_the_curve_flat_there(mu):
 
 @pytest.mark.parametrize("mu", MASS_RATIOS)
 def test_den_hartogs_optimum_nearly_minimizes_the_peak(mu):
-    """Asserts the peak of |X1/X_st| at Den Hartog's tuning and damping lies within 1.5 % above sqrt(1 + 2/mu) (no
-    damping can go below the fixed points) and within 1.5 % of the numerically minimized peak (Den Hartog's damping
-    is the mean of the two flat-point values, not the exact minimax)."""
+    """Asserts the peak of |X1/X_st| at Den Hartog's tuning and damping lies at most 0.5 % above sqrt(1 + 2/mu) (no
+    damping can go below the fixed points; measured 0.03-0.41 % for mu = 0.02-0.25) and at most 0.1 % above the
+    numerically minimized peak (Den Hartog's damping averages the two flat-point values; it is not the minimax)."""
     opt = den_hartog(mu)
     f = opt["freq_ratio"]
     g = np.linspace(0.6, 1.5, 20001)
     peak = lambda z: _matrix_frf(mu, f, z, g).max()  # noqa: E731
     at_opt = peak(opt["zeta"])
     best = minimize_scalar(peak, bounds=(0.3 * opt["zeta"], 3 * opt["zeta"]), method="bounded", options={"xatol": 1e-6})
-    assert opt["peak"] <= at_opt <= 1.015 * opt["peak"]
-    assert best.fun >= opt["peak"] * (1 - 1e-9) and at_opt <= 1.015 * best.fun
+    assert opt["peak"] <= at_opt <= 1.005 * opt["peak"]
+    assert best.fun >= opt["peak"] * (1 - 1e-9) and at_opt <= 1.001 * best.fun
 
 
 def test_frahms_undamped_absorber_holds_the_primary_still():
