@@ -20,7 +20,7 @@ polynomial inputs, exact settling time, step identification) in :mod:`vv_mujoco.
 convention of :mod:`vv_mujoco.params`.
 """
 
-from . import absorber, families, invariant, rms, time_response
+from . import absorber, families, invariant, rms, springs, time_response
 from .absorber import (absorber_frf, absorber_system, den_hartog, quarter_car_with_absorber, quarter_car_with_seat,
                        tune_absorber)
 from .families import OneEighthFamily, QuarterCarFamily
@@ -29,8 +29,8 @@ from .rms import (DesignChart, DesignCurve, comfort_optimal_damping, design_char
                   quarter_car_white_variances, white_velocity_intensity, white_velocity_road)
 from .time_response import bump_design_chart, bump_design_curve, bump_response
 
-__all__ = ["absorber", "families", "invariant", "rms", "time_response", "OneEighthFamily", "QuarterCarFamily",
-           "DesignChart", "DesignCurve", "design_chart", "design_curve", "grid_design_curve",
+__all__ = ["absorber", "families", "invariant", "rms", "springs", "time_response", "OneEighthFamily",
+           "QuarterCarFamily", "DesignChart", "DesignCurve", "design_chart", "design_curve", "grid_design_curve",
            "comfort_optimal_damping", "quarter_car_white_variances", "white_velocity_intensity",
            "white_velocity_road", "bump_response", "bump_design_chart", "bump_design_curve", "natural_frequencies",
            "invariant_frequencies", "den_hartog", "tune_absorber", "absorber_frf", "absorber_system",
