@@ -63,7 +63,8 @@ def test_one_eighth_family_frfs_equal_the_linear_model():
 
 
 @pytest.mark.parametrize("car", [vv.presets.passenger_quarter_car(), vv.presets.mathworks_quarter_car(),
-                                 vv.QuarterCar(420.0, 55.0, 31e3, 700.0, 240e3)], ids=["passenger", "mathworks", "soft"])
+                                 vv.QuarterCar(420.0, 55.0, 31e3, 700.0, 240e3)],
+                         ids=["passenger", "mathworks", "soft"])
 def test_white_velocity_closed_forms_equal_the_lyapunov_solution(car):
     """Asserts the closed-form white-velocity variances (accel, travel, tire force) equal LinearModel's Lyapunov
     RMS to 1e-10, and that the travel does not depend on ks or kt."""

@@ -33,7 +33,7 @@ import scipy.linalg
 
 from ._checks import ParameterError
 
-__all__ = ["MDOF", "UndampedModes", "DampedModes", "chain"]
+__all__ = ["MDOF", "UndampedModes", "DampedModes", "chain", "expm"]
 
 
 @dataclass(frozen=True)
@@ -73,6 +73,28 @@ class DampedModes:
     damped_freq_hz: np.ndarray
     damping_ratio: np.ndarray
     shapes: np.ndarray
+
+
+def expm(a) -> np.ndarray:
+    """Matrix exponential of a matrix or a stack of small matrices ``(..., n, n)``, in numpy only.
+
+    Scaling and squaring with a degree-18 Taylor series: with the scaled 1-norm at most 1/2 the truncation error is
+    below ``0.5^19 / 19! ~ 1e-23`` relative; the whole stack shares the squarings of its largest norm. It replaces
+    ``scipy.linalg.expm`` in the loops of this package because the LAPACK solve of scipy's Pade step can cost
+    milliseconds per small matrix when OpenBLAS threads contend for a loaded machine.
+    """
+    a = np.asarray(a, dtype=float)
+    norm = np.abs(a).sum(axis=-2).max() if a.size else 0.0
+    squarings = max(0, int(np.ceil(np.log2(max(norm, 1e-300) / 0.5))))
+    x = a / 2.0**squarings
+    eye = np.broadcast_to(np.eye(a.shape[-1]), a.shape)
+    result, term = eye.copy(), eye.copy()
+    for order in range(1, 19):
+        term = term @ x / order
+        result = result + term
+    for _ in range(squarings):
+        result = result @ result
+    return result
 
 
 def _square(name: str, value, n: int | None) -> np.ndarray:
@@ -224,7 +246,7 @@ class MDOF:
         for k, h in enumerate(steps):
             key = round(h, 15)
             if key not in maps:
-                maps[key] = scipy.linalg.expm(A * h)
+                maps[key] = expm(A * h)
             state = maps[key] @ state
             out[k] = state[: self.n]
         return out
@@ -255,7 +277,8 @@ class MDOF:
         return np.linalg.solve(Z, np.broadcast_to(F, (w.shape[0], self.n))[..., None])[..., 0]
 
     def base_frf(self, freq_hz, kr, cr=None) -> np.ndarray:
-        """Response per unit base (road) displacement entering as ``f = kr y + cr y'`` [N/m, N s/m]: ``H (kr + i w cr)``.
+        """Response per unit base (road) displacement entering as ``f = kr y + cr y'`` [N/m, N s/m]:
+        ``H (kr + i w cr)``.
 
         Returns the complex coordinate amplitudes per metre of base motion, shape ``(nf, n)``.
         """
@@ -309,7 +332,7 @@ class MDOF:
         big[: 2 * n, : 2 * n] = A
         big[: 2 * n, 2 * n: 3 * n] = B
         big[2 * n: 3 * n, 3 * n:] = np.eye(n) / h
-        E = scipy.linalg.expm(big * h)
+        E = expm(big * h)
         Phi, G0, G1 = E[: 2 * n, : 2 * n], E[: 2 * n, 2 * n: 3 * n], E[: 2 * n, 3 * n:]
         for k in range(t.size - 1):
             x = Phi @ x + G0 @ F[k] + G1 @ (F[k + 1] - F[k])

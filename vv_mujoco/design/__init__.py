@@ -20,18 +20,22 @@ polynomial inputs, exact settling time, step identification) in :mod:`vv_mujoco.
 convention of :mod:`vv_mujoco.params`.
 """
 
-from . import absorber, families, invariant, rms, springs, time_response
+from . import absorber, families, flat_ride, invariant, rms, springs, time_response
 from .absorber import (absorber_frf, absorber_system, den_hartog, quarter_car_with_absorber, quarter_car_with_seat,
                        tune_absorber)
 from .families import OneEighthFamily, QuarterCarFamily
+from .flat_ride import (catch_up_speed, catch_up_time, coupling, dynamic_index, flat_ride_speed, olley_criteria,
+                        residual_pitch, ride_frequencies, simulated_residual_pitch, uncoupled_rear_rate)
 from .invariant import invariant_frequencies, natural_frequencies
 from .rms import (DesignChart, DesignCurve, comfort_optimal_damping, design_chart, design_curve, grid_design_curve,
                   quarter_car_white_variances, white_velocity_intensity, white_velocity_road)
 from .time_response import bump_design_chart, bump_design_curve, bump_response
 
-__all__ = ["absorber", "families", "invariant", "rms", "springs", "time_response", "OneEighthFamily",
+__all__ = ["absorber", "families", "flat_ride", "invariant", "rms", "springs", "time_response", "OneEighthFamily",
            "QuarterCarFamily", "DesignChart", "DesignCurve", "design_chart", "design_curve", "grid_design_curve",
            "comfort_optimal_damping", "quarter_car_white_variances", "white_velocity_intensity",
            "white_velocity_road", "bump_response", "bump_design_chart", "bump_design_curve", "natural_frequencies",
            "invariant_frequencies", "den_hartog", "tune_absorber", "absorber_frf", "absorber_system",
-           "quarter_car_with_absorber", "quarter_car_with_seat"]
+           "quarter_car_with_absorber", "quarter_car_with_seat", "coupling", "uncoupled_rear_rate", "dynamic_index",
+           "ride_frequencies", "olley_criteria", "catch_up_time", "catch_up_speed", "residual_pitch",
+           "flat_ride_speed", "simulated_residual_pitch"]

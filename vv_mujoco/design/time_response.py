@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import positive
+from ..mdof import expm
 from .rms import DesignChart, _bounds, _check_family, grid_design_curve
 
 __all__ = ["BumpResponse", "bump_response", "bump_design_chart", "bump_design_curve"]
@@ -62,25 +63,6 @@ def _peak(y: np.ndarray) -> np.ndarray:
         refined = y1 - (y0 - y2) ** 2 / (8 * curvature)
     ok = (curvature < 0) & (y1 >= y0) & (y1 >= y2)
     return np.where(ok, np.maximum(refined, y1), a.max(axis=-1))
-
-
-def _expm(a: np.ndarray) -> np.ndarray:
-    """Matrix exponential of a stack of small matrices: scaling and squaring with a degree-18 Taylor series.
-
-    With the scaled norm at most 1/2 the truncation error is below ``0.5^19 / 19! ~ 1e-23``; every design of the
-    stack shares the number of squarings of the largest norm.
-    """
-    norm = np.abs(a).sum(axis=-2).max()
-    squarings = max(0, int(np.ceil(np.log2(max(norm, 1e-300) / 0.5))))
-    x = a / 2.0**squarings
-    eye = np.broadcast_to(np.eye(a.shape[-1]), a.shape)
-    result, term = eye.copy(), eye.copy()
-    for order in range(1, 19):
-        term = term @ x / order
-        result = result + term
-    for _ in range(squarings):
-        result = result @ result
-    return result
 
 
 def bump_response(family, spring, damping, height: float, length: float, speed: float, *,
@@ -127,7 +109,7 @@ def bump_response(family, spring, damping, height: float, length: float, speed: 
     aug[:, :n, :n] = A
     aug[:, :n, n:] = B @ G
     aug[:, n:, n:] = S
-    phi = _expm(aug * dt)
+    phi = expm(aug * dt)
     state = np.zeros((A.shape[0], n + 3))
     state[:, n:] = [1.0, 1.0, 0.0]
     out_map = np.concatenate([C, D @ G], axis=-1)
