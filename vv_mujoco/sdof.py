@@ -399,3 +399,341 @@ def log_decrement(zeta: float) -> float:
     """
     zeta = in_range("zeta", zeta, -1.0, 1.0, _DIMENSIONLESS, closed=False)
     return 2.0 * math.pi * zeta / math.sqrt((1.0 - zeta) * (1.0 + zeta))
+
+
+# ------------------------------------------------------------------------------------------------------------------
+# Additions for the analysis and design tools (issue 16): Coulomb friction, ramp and polynomial inputs, the exact
+# settling time and the identification of zeta and wn from a measured step response.
+# ------------------------------------------------------------------------------------------------------------------
+
+__all__ += ["coulomb_stops", "coulomb_free_response", "polynomial_response", "ramp_response", "settling_time",
+            "identify_step"]
+
+
+def _coulomb_segments(wn: float, x0: float, friction_disp: float, v0: float) -> list[tuple[float, float, float, float]]:
+    """Half-cycle segments ``(t_start, x_start, v_start, x_centre)`` of the dry-friction oscillator until rest.
+
+    The last entry is the rest state, with ``x_centre = nan``.
+    """
+    d = friction_disp
+    segments = []
+    t, x, v = 0.0, x0, v0
+    for _ in range(1_000_000):
+        if v == 0.0 and abs(x) <= d:
+            segments.append((t, x, 0.0, math.nan))
+            return segments
+        direction = math.copysign(1.0, v) if v != 0.0 else -math.copysign(1.0, x)
+        centre = -direction * d
+        amplitude = math.hypot(x - centre, v / wn)
+        phase = math.atan2(v / wn, x - centre)
+        duration = (phase if direction > 0 else math.pi + phase) / wn
+        segments.append((t, x, v, centre))
+        t, x, v = t + duration, centre + direction * amplitude, 0.0
+    raise ParameterError("friction_disp is too small against the amplitude: more than 1e6 half cycles")
+
+
+def coulomb_stops(wn: float, x0: float, friction_disp: float, v0: float = 0.0) -> dict:
+    """Stop times and positions of the 1-DOF oscillator with Coulomb friction, ``m x'' + k x = -mu N sgn(x')``.
+
+    Parameters
+    ----------
+    wn : float
+        Natural frequency ``sqrt(k/m)`` [rad/s], > 0.
+    x0 : float
+        Initial displacement from the spring's free position [m].
+    friction_disp : float
+        Friction force over stiffness, ``d = mu N / k`` [m], > 0: the half-width of the band in which the mass can
+        stay at rest.
+    v0 : float
+        Initial velocity [m/s] (default 0, the book's case).
+
+    Returns
+    -------
+    dict
+        ``times`` [s] and ``positions`` [m]: the stops (zero velocity) after each half cycle, the last being final
+        rest; ``rest`` [m], the final position (``|rest| <= d``); ``rest_time`` [s]; ``half_cycles``, the number of
+        moving half cycles; ``band`` = ``(-d, d)`` [m].
+
+    Notes
+    -----
+    While the mass moves in one direction the friction is constant, so each half cycle is a cosine about
+    ``-d sgn(x')`` (eqs. 6.233-6.246). From rest at ``x0 > d`` the stops come every ``pi/wn`` at
+    ``x_i = (-1)^i (x0 - 2 i d)`` (eq. 6.251): the amplitude falls by ``2 d`` per half cycle, ``4 d`` per cycle
+    (eq. 6.247). The mass stays at the first stop where ``k |x_s| <= mu N`` (eq. 6.253). (The book's recurrence
+    eq. 6.252, ``x_{i+1} = -x_i + 2 mu N/k``, holds as printed for ``x_i > 0``; in general
+    ``|x_{i+1}| = |x_i| - 2 d``.) With ``v0 != 0`` the first segment starts from ``(x0, v0)`` about
+    ``-d sgn(v0)``.
+
+    References
+    ----------
+    Jazar & Marzbani (2024), §6.1.5 "Coulomb Friction Damping", eqs. 6.231-6.253.
+    """
+    wn = positive("wn", wn, "rad/s")
+    x0 = finite("x0", x0, "m")
+    d = positive("friction_disp", friction_disp, "m")
+    v0 = finite("v0", v0, "m/s")
+    segments = _coulomb_segments(wn, x0, d, v0)
+    stops = segments[1:]
+    return {"times": np.array([seg[0] for seg in stops]), "positions": np.array([seg[1] for seg in stops]),
+            "rest": float(segments[-1][1]), "rest_time": float(segments[-1][0]), "half_cycles": len(segments) - 1,
+            "band": (-d, d)}
+
+
+def coulomb_free_response(t, wn: float, x0: float, friction_disp: float, v0: float = 0.0) -> np.ndarray:
+    """Free response x(t) [m] of the 1-DOF oscillator with Coulomb friction (see :func:`coulomb_stops`).
+
+    .. math:: x(t) = x_c + (x_s - x_c)\\cos\\omega_n (t - t_s) + \\frac{v_s}{\\omega_n}\\sin\\omega_n (t - t_s),
+              \\qquad x_c = -d\\,\\mathrm{sgn}\\,\\dot x,
+
+    on each half cycle from its start ``(t_s, x_s, v_s)``; from rest at ``x0 > d`` this is
+    ``x = (x0 - (2i - 1) d) cos wn t - (-1)^i d`` on the i-th half cycle (eq. 6.249), and ``x`` stays at its last
+    stop once ``|x| <= d``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s], >= 0.
+    wn, x0, friction_disp, v0 :
+        As in :func:`coulomb_stops`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Displacement [m], the shape of ``t``.
+
+    References
+    ----------
+    Jazar & Marzbani (2024), eqs. 6.231-6.253.
+    """
+    t = _finite_array("t", t, "s", low=0.0)
+    wn = positive("wn", wn, "rad/s")
+    d = positive("friction_disp", friction_disp, "m")
+    segments = _coulomb_segments(wn, finite("x0", x0, "m"), d, finite("v0", v0, "m/s"))
+    starts = np.array([s[0] for s in segments])
+    index = np.searchsorted(starts, t, side="right") - 1
+    out = np.empty_like(t)
+    for i, (ts, xs, vs, centre) in enumerate(segments):
+        here = index == i
+        if math.isnan(centre):
+            out[here] = xs
+        else:
+            tau = wn * (t[here] - ts)
+            out[here] = centre + (xs - centre) * np.cos(tau) + vs / wn * np.sin(tau)
+    return out
+
+
+def _polynomial_coefficients(name: str, coefficients) -> np.ndarray:
+    b = np.atleast_1d(np.asarray(coefficients))
+    if b.ndim != 1 or b.size == 0 or b.dtype.kind not in "iuf" or not np.isfinite(b.astype(float)).all():
+        raise ParameterError(f"{name} must be one or more finite numbers [m/s^j], got {coefficients!r}")
+    return b.astype(float)
+
+
+def polynomial_response(t, zeta: float, wn: float, coefficients, x0: float = 0.0, v0: float = 0.0) -> np.ndarray:
+    """Response to a polynomial force, ``x'' + 2 zeta wn x' + wn^2 x = wn^2 sum_j b_j t^j`` (Example 67).
+
+    The force is given as ``f(t)/k = sum_j b_j t^j`` (``b_0 = F/k`` is a step of :func:`step_response`, ``b_1`` a
+    ramp), applied from t = 0 to the system starting at ``(x0, v0)``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s], >= 0.
+    zeta : float
+        Damping ratio [-], any finite value.
+    wn : float
+        Natural frequency [rad/s], > 0.
+    coefficients : array_like
+        ``b_0, b_1, ..., b_n`` of ``f/k`` [m/s^j].
+    x0, v0 : float
+        Initial displacement [m] and velocity [m/s] (default rest).
+
+    Returns
+    -------
+    numpy.ndarray
+        Displacement [m], the shape of ``t``.
+
+    Notes
+    -----
+    The particular solution is a polynomial of the same degree (§6.3, the table of particular solutions),
+    ``x_p = sum_j c_j t^j`` with ``c_n = b_n`` and, from the top down,
+
+    .. math:: c_j = b_j - \\frac{2\\zeta (j+1)}{\\omega_n} c_{j+1} - \\frac{(j+2)(j+1)}{\\omega_n^2} c_{j+2};
+
+    the free response of :func:`free_response` from ``(x0 - c_0, v0 - c_1)`` is added. For a unit ramp
+    (``b = [0, 1]``) this is the classical ``x = t - 2 zeta/wn + ...``, with the steady lag ``2 zeta / wn``.
+
+    References
+    ----------
+    Jazar & Marzbani (2024), §6.3 (eqs. 6.508-6.514) and Example 67 "Response to a polynomial and ramp input" (the
+    text breaks off at its start; the method is the book's undetermined coefficients of §6.3).
+    """
+    t = _finite_array("t", t, "s", low=0.0)
+    zeta = finite("zeta", zeta, _DIMENSIONLESS)
+    wn = positive("wn", wn, "rad/s")
+    b = _polynomial_coefficients("coefficients", coefficients)
+    c = np.zeros(b.size + 2)
+    for j in range(b.size - 1, -1, -1):
+        c[j] = b[j] - 2.0 * zeta * (j + 1) / wn * c[j + 1] - (j + 2) * (j + 1) / wn**2 * c[j + 2]
+    c = c[: b.size]
+    c1 = c[1] if c.size > 1 else 0.0
+    homogeneous = _free(t, zeta, wn, finite("x0", x0, "m") - c[0], finite("v0", v0, "m/s") - c1)
+    return np.polynomial.polynomial.polyval(t, c) + homogeneous
+
+
+def ramp_response(t, zeta: float, wn: float) -> np.ndarray:
+    """Response to the unit ramp ``f(t)/k = t`` [m/s x s] from rest: :func:`polynomial_response` with ``b = [0, 1]``.
+
+    For 0 < zeta < 1 this is
+    ``x = t - 2 zeta/wn + e^{-zeta wn t} ((2 zeta/wn) cos wd t + ((2 zeta^2 - 1)/wd) sin wd t)``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s], >= 0.
+    zeta : float
+        Damping ratio [-].
+    wn : float
+        Natural frequency [rad/s], > 0.
+
+    References
+    ----------
+    Jazar & Marzbani (2024), §6.3 and Example 67.
+    """
+    return polynomial_response(t, zeta, wn, [0.0, 1.0])
+
+
+def settling_time(zeta: float, wn: float, band: float = 0.02) -> float:
+    """Exact settling time [s] of the step response: the last time ``|x/(F/k) - 1|`` equals ``band``.
+
+    Parameters
+    ----------
+    zeta : float
+        Damping ratio [-], > 0 (an undamped response never settles).
+    wn : float
+        Natural frequency [rad/s], > 0.
+    band : float
+        Half-width of the band as a fraction of the final value, in (0, 1) (default 0.02, the 2 % band).
+
+    Returns
+    -------
+    float
+        ``t_s`` [s]. Beside the book's rule ``4/(zeta wn)`` (eq. 6.585, :func:`step_metrics`) and the envelope
+        estimate ``-ln(band sqrt(1 - zeta^2))/(zeta wn)`` (eq. 6.586), this is the time the response itself leaves
+        the band for the last time (Example 66, zeta = 0.3, wn = 1 rad/s: 11.230 s, against 13.333 and 13.197 s).
+
+    Notes
+    -----
+    For 0 < zeta < 1 the extremes of ``x - 1`` are at ``t_k = k pi / wd`` with ``|x - 1| = exp(-zeta wn t_k)``; the
+    last one outside the band, ``k*``, is followed by the crossing of the band before the next zero of ``x - 1``,
+    found by Brent's method (``k* = 0``: on the initial rise). For zeta >= 1 the response rises monotonically and
+    ``1 - x = band`` has one root.
+
+    References
+    ----------
+    Jazar & Marzbani (2024), §6.3, eqs. 6.585-6.586 and Example 66.
+    """
+    from scipy.optimize import brentq
+
+    zeta = positive("zeta", zeta, _DIMENSIONLESS)
+    wn = positive("wn", wn, "rad/s")
+    band = in_range("band", band, 0.0, 1.0, _DIMENSIONLESS, closed=False)
+    gap = lambda t: abs(1.0 - _free(np.array([t]), zeta, wn, 1.0, 0.0)[0] - 1.0) - band  # noqa: E731
+    if zeta >= 1.0:
+        hi = 1.0 / wn
+        while gap(hi) > 0:
+            hi *= 2.0
+        return float(brentq(gap, 0.0, hi, xtol=1e-14, rtol=1e-13))
+    wd = wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))
+    sigma = zeta * wn
+    k = max(0, math.ceil(math.log(1.0 / band) * wd / (sigma * math.pi)) - 1)
+    while k > 0 and math.exp(-sigma * k * math.pi / wd) <= band:
+        k -= 1
+    while math.exp(-sigma * (k + 1) * math.pi / wd) > band:
+        k += 1
+    # x - 1 = -exp(-sigma t) sqrt(1 + (sigma/wd)^2) cos(wd t - psi): its zero after the extreme t_k = k pi/wd
+    psi = math.atan2(sigma, wd)
+    zero = (0.5 * math.pi + psi + k * math.pi) / wd
+    return float(brentq(gap, k * math.pi / wd, zero, xtol=1e-14, rtol=1e-13))
+
+
+def identify_step(t, x, *, final_value: float | None = None) -> dict:
+    """Identify ``zeta`` and ``wn`` from a measured step response (the inverse of Example 66).
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times [s], increasing, with the step applied at t = 0 to the system at rest.
+    x : array_like
+        Measured response [any unit, e.g. m], same length as ``t``.
+    final_value : float, optional
+        The final value ``F/k`` in the unit of ``x`` if known; otherwise it is identified too.
+
+    Returns
+    -------
+    dict
+        ``zeta`` [-], ``wn`` [rad/s], ``final_value`` (unit of x), the first-guess ``peak_time`` [s] and
+        ``overshoot`` [-] read off the record, and ``residual`` (RMS misfit over the final value, [-]).
+
+    Notes
+    -----
+    The first guess inverts eqs. 6.580-6.583: from the peak (largest sample refined by a parabola) ``t_P`` and the
+    overshoot ``S = x_P / (F/k) - 1``,
+
+    .. math:: \\zeta = \\frac{-\\ln S}{\\sqrt{\\pi^2 + \\ln^2 S}}, \\qquad
+              \\omega_n = \\frac{\\pi}{t_P \\sqrt{1 - \\zeta^2}},
+
+    ("measuring only two of the four characteristics ... would be enough to evaluate xi, wn", §6.3), with ``F/k``
+    first taken as the mean of the last tenth of the record when not given. The whole record is then fitted by
+    least squares to ``(F/k) step_response(t; zeta, wn)`` (:func:`step_response`, eq. 6.569), which uses every
+    sample and does not need the response to have settled. A response without overshoot starts the fit at
+    ``zeta = 1.5``.
+
+    Raises
+    ------
+    ParameterError
+        If the inputs are not finite, of different lengths, not increasing in time, or the record is flat.
+
+    References
+    ----------
+    Jazar & Marzbani (2024), §6.3, eqs. 6.569 and 6.577-6.583, Example 66.
+    """
+    from scipy.optimize import least_squares
+
+    t = _finite_array("t", t, "s", low=0.0)
+    x = _finite_array("x", x, "")
+    if t.ndim != 1 or t.shape != x.shape or t.size < 10 or (np.diff(t) <= 0).any():
+        raise ParameterError("t and x must be 1-D records of the same length (>= 10 samples), t increasing [s]")
+    tail = x[int(0.9 * x.size):].mean()
+    xf = tail if final_value is None else finite("final_value", final_value, "")
+    if xf == 0.0 or np.ptp(x) == 0.0:
+        raise ParameterError("the record must rise to a non-zero final value")
+    y = x / xf
+    i = int(np.argmax(y))
+    if 0 < i < y.size - 1 and y[i] > 1.0:
+        y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+        curvature = y0 - 2 * y1 + y2
+        peak = y1 - (y0 - y2) ** 2 / (8 * curvature) if curvature < 0 else y1
+        shift = 0.5 * (y0 - y2) / curvature if curvature < 0 else 0.0
+        peak_time = t[i] + shift * 0.5 * (t[i + 1] - t[i - 1])
+        overshoot = peak - 1.0
+        log_s = math.log(overshoot)
+        zeta0 = -log_s / math.sqrt(math.pi**2 + log_s**2)
+        wn0 = math.pi / (peak_time * math.sqrt(1.0 - zeta0**2))
+    else:
+        peak_time, overshoot = math.inf, 0.0
+        t63 = float(np.interp(1.0 - math.exp(-1.0), np.maximum.accumulate(y), t))
+        zeta0 = 1.5
+        wn0 = 1.0 / (t63 * (zeta0 - math.sqrt(zeta0**2 - 1.0)))  # the slow pole's time constant is about t63
+
+    def model(p):
+        zeta, wn = p[0], p[1]
+        scale = p[2] if final_value is None else xf
+        return scale * (1.0 - _free(t, zeta, wn, 1.0, 0.0)) - x
+
+    start = [zeta0, wn0] + ([xf] if final_value is None else [])
+    lower = [1e-6, 1e-9 * wn0] + ([-np.inf] if final_value is None else [])
+    fit = least_squares(model, start, bounds=(lower, np.inf), x_scale="jac", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    scale = fit.x[2] if final_value is None else xf
+    return {"zeta": float(fit.x[0]), "wn": float(fit.x[1]), "final_value": float(scale), "peak_time": float(peak_time),
+            "overshoot": float(overshoot), "residual": float(np.sqrt(np.mean(fit.fun**2)) / abs(scale))}
