@@ -162,3 +162,26 @@ def test_simulated_pitch_is_least_at_the_predicted_flat_ride_speed(name):
     assert simulated.speed == pytest.approx(predicted, rel=0.02)
     print(f"{name}: predicted flat-ride speed {predicted:.3f} m/s, MuJoCo sweep minimum {simulated.speed:.3f} m/s, "
           f"worst ratio error {np.abs(simulated.ratio / twin - 1).max():.2e}")
+
+
+def _with_damper(car, damper):
+    corner = lambda c: vv.Corner(c.mu, c.ks, c.cs, c.kt, damper=damper)  # noqa: E731
+    return vv.BicycleCar(car.m, car.Iy, car.a1, car.a2, corner(car.front), corner(car.rear))
+
+
+@pytest.mark.slow
+def test_a_nonlinear_damper_moves_the_simulated_flat_ride_speed():
+    """Asserts the MuJoCo residual pitch of the Olley car with its dampers as a symmetric vv.Damper law (the
+    nonlinear-element path with a linear law) equals the exact twin within 0.5 %, and that an asymmetric (30/70)
+    digressive damper (knee 0.1 m/s, slope ratio 0.4) of the same mean coefficient moves the flat-ride speed up by
+    more than 10 % (book §13.3)."""
+    car = CARS["olley"]
+    predicted = flat_ride_speed(car).speed
+    speeds = predicted * np.geomspace(1 / 1.6, 1.6, 9)
+    symmetric = simulated_residual_pitch(_with_damper(car, vv.Damper()), speeds[3:6])
+    assert np.abs(symmetric.ratio / residual_pitch(car, speeds[3:6]) - 1).max() < 5e-3
+    asymmetric = simulated_residual_pitch(_with_damper(car, vv.Damper(rebound_share=0.7, knee=0.1, knee_ratio=0.4)),
+                                          speeds)
+    assert asymmetric.speed > 1.1 * predicted
+    print(f"flat-ride speed: linear twin {predicted:.2f} m/s, 30/70 digressive damper (MuJoCo) {asymmetric.speed:.2f} "
+          "m/s")

@@ -178,7 +178,7 @@ def flat_ride_command(args) -> int:
     """Flat ride tuning of a bicycle car (ch. 13): Olley's rules and the flat-ride speed."""
     import vv_mujoco as vv
 
-    from .figures import plot_flat_ride
+    from .figures import plot_flat_ride, plot_pitch_responses
     from .flat_ride import (coupling, dynamic_index, flat_ride_speed, olley_criteria, ride_frequencies,
                             simulated_residual_pitch)
 
@@ -213,7 +213,15 @@ def flat_ride_command(args) -> int:
             print(f"MuJoCo, damper rebound share {args.rebound_share:g}, knee {args.knee:g} m/s: "
                   f"{sim_nl.speed:.3f} m/s (ratio {sim_nl.ratio_min:.4f})")
             sweeps["MuJoCo, nonlinear damper"] = sim_nl
-    _save(args.plot, lambda: plot_flat_ride(sweeps))
+    def draw():
+        import matplotlib.pyplot as plt
+
+        _, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5))
+        plot_pitch_responses(car, [sweep.speed / 1.6, sweep.speed, 1.6 * sweep.speed],
+                             bump_length=args.bump_length, height=args.height, ax=left)
+        return plot_flat_ride(sweeps, ax=right)
+
+    _save(args.plot, draw)
     return 0
 
 

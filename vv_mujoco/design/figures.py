@@ -218,7 +218,7 @@ def plot_pitch_responses(car, speeds, *, bump_length: float = 0.5, height: float
         for k in range(t.size):
             theta[k] = x[pitch]
             x = phi @ x + gamma @ u[k]
-        ax.plot(t, theta * half * 1e3, lw=1.0, label=f"{v:g} m/s")
+        ax.plot(t, theta * half * 1e3, lw=1.0, label=f"{v:.3g} m/s")
     ax.set(xlabel="time after the front impact [s]", ylabel="L theta / 2 [mm]", title="pitch after a bump")
     ax.legend(fontsize=8)
     return ax
