@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.integrate import solve_ivp, trapezoid
 
 import vv_mujoco as vv
 from vv_mujoco.design import (catch_up_speed, catch_up_time, coupling, dynamic_index, flat_ride_speed, olley_criteria,
@@ -122,7 +122,7 @@ def _reference_ratio(car, speed, length=0.5):
     states = list(ss.states)
     pitch = post.y[states.index("pitch")] * L / 2
     heave = post.y[states.index("heave")]
-    return np.sqrt(np.trapezoid(pitch**2, t) / np.trapezoid(heave**2, t))
+    return np.sqrt(trapezoid(pitch**2, t) / trapezoid(heave**2, t))
 
 
 def test_residual_pitch_equals_direct_integration_of_the_twin():

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+from scipy.integrate import trapezoid
 
 from .._checks import ParameterError, nonnegative, positive
 from ..linear import LinearModel
@@ -448,7 +449,7 @@ def simulated_residual_pitch(car, speeds, *, bump_length: float = 0.5, height: f
         pitch = trajectory.pitch[after] * 0.5 * L
         heave = trajectory.body_disp[after]
         t = trajectory.t[after]
-        ratio[k] = math.sqrt(np.trapezoid(pitch**2, t) / np.trapezoid(heave**2, t))
+        ratio[k] = math.sqrt(trapezoid(pitch**2, t) / trapezoid(heave**2, t))
     i = int(np.argmin(ratio))
     best = float(speeds[i])
     if 0 < i < speeds.size - 1:

@@ -28,12 +28,14 @@ What the optimum looks like for w = 2 roads
 -------------------------------------------
 The travel variance depends on the damping only through ``zeta wn`` for the 1/8 car (``q / (4 zeta wn)``) and only
 through ``cs`` for the quarter car (``q (ms + mu) / (2 cs)``, independent of ``ks``), while the acceleration at a
-fixed travel grows with the spring. So on white-velocity and ISO 8608 roads the least acceleration for a travel
-budget is always found at the softest spring of the box, and the designer's real choice is the lower spring bound
-(static deflection ``g / wn^2``, handling): :func:`design_curve` reports it as the spring of every point. The optimal
-damping then follows from the budget (``cs = q (ms + mu) / (2 s^2)`` for the quarter car) and is never below the
-comfort optimum of that spring (for the quarter car ``cs* = ks sqrt((ms + mu) / kt)``,
-``zeta* = 1/2 sqrt(ks (ms + mu) / (kt ms))``), where both RMS values improve together.
+fixed travel grows with the spring (exactly for the unbounded white road; measured for the band-limited ones). So on
+white-velocity and ISO 8608 roads the least acceleration for a travel budget is found at the softest spring of the box
+wherever the damping range can meet the budget (only the smallest budgets, beyond the largest damping, need a stiffer
+spring), and the designer's real choice is the lower spring bound (static deflection ``g / wn^2``, handling). The
+optimal damping then follows from the budget (``cs = q (ms + mu) / (2 s^2)`` for the quarter car) and is never below
+the comfort optimum of that spring (for the quarter car ``cs* = ks sqrt((ms + mu) / kt)``,
+``zeta* = 1/2 sqrt(ks (ms + mu) / (kt ms))``), below which both RMS values worsen together. Roads with another
+waviness (``w != 2``) move the optimum to interior springs; :func:`design_curve` solves the general problem.
 
 References
 ----------
@@ -216,7 +218,8 @@ def _check_family(family):
     return family
 
 
-def _closed_form_applies(family, road) -> bool:
+def _closed_form_applies(road) -> bool:
+    """Whether the road is white velocity without band limits (the closed forms apply)."""
     return road.w == 2.0 and road.n_min is None and road.n_max is None
 
 
@@ -260,7 +263,7 @@ def rms(family, spring, damping, road: RoadPSD, speed: float, *, outputs=(ACCEL,
     method = one_of("method", method, {"auto", "spectral", "closed_form"})
     outputs = tuple(one_of("output", o, set(family.outputs)) for o in outputs)
     spring, damping = family.arrays(spring, damping)
-    closed = _closed_form_applies(family, road)
+    closed = _closed_form_applies(road)
     if method == "closed_form" and not closed:
         raise ParameterError("method 'closed_form' needs a white-velocity road: w = 2 and no band limits")
     result = {}
@@ -446,7 +449,7 @@ def comfort_optimal_damping(family, springs, road: RoadPSD, speed: float, dampin
     family = _check_family(family)
     springs = np.atleast_1d(np.asarray(springs, dtype=float))
     lo, hi = _bounds(family.damping_name, damping_bounds, family.damping_unit)
-    if isinstance(family, QuarterCarFamily) and family.ct == 0 and _closed_form_applies(family, road):
+    if isinstance(family, QuarterCarFamily) and family.ct == 0 and _closed_form_applies(road):
         c = springs * np.sqrt((family.ms + family.mu) / family.kt)
         damping = np.clip(c, lo, hi)
     else:
@@ -551,7 +554,7 @@ def design_curve(family, road: RoadPSD, speed: float, spring_bounds, damping_bou
     budgets = np.atleast_1d(np.asarray(travel, dtype=float))
     if not (np.isfinite(budgets).all() and (budgets > 0).all()):
         raise ParameterError("travel budgets must be finite numbers > 0 m")
-    if isinstance(family, QuarterCarFamily) and family.ct == 0 and _closed_form_applies(family, road):
+    if isinstance(family, QuarterCarFamily) and family.ct == 0 and _closed_form_applies(road):
         return _closed_quarter_curve(family, road, speed, budgets, (k_lo, k_hi), (c_lo, c_hi))
     comfort = comfort_optimal_damping(family, ks, road, speed, (c_lo, c_hi))
     rows = [_row_interpolants(np.log(cs), log_z[i], np.log(chart.accel[i])) for i in range(ks.size)]
