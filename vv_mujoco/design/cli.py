@@ -19,6 +19,7 @@ from .._checks import ParameterError
 __all__ = ["add_design_commands", "main"]
 
 _FORMATTER = argparse.ArgumentDefaultsHelpFormatter
+_END = " (at the end of the speed range: the minimum may lie beyond it; widen --speed-range)"
 _PASSENGER = {"ms": 375.0, "mu": 45.0, "ks": 20e3, "cs": 1.5e3, "kt": 200e3}  # vv.presets.passenger_quarter_car
 
 
@@ -197,12 +198,12 @@ def flat_ride_command(args) -> int:
               f"{'met' if rule['met'] else 'not met'}")
     sweep = flat_ride_speed(car, tuple(args.speed_range), bump_length=args.bump_length)
     print(f"flat-ride speed (linear twin): {sweep.speed:.3f} m/s, residual pitch ratio {sweep.ratio_min:.4f}; the rear "
-          f"catches up after {sweep.catch_up_cycles:.3f} front cycles")
+          f"catches up after {sweep.catch_up_cycles:.3f} front cycles{_END if sweep.at_end else ''}")
     sweeps = {"linear twin": sweep}
     if args.simulate:
         speeds = np.geomspace(*args.speed_range, args.points)
         sim = simulated_residual_pitch(car, speeds, bump_length=args.bump_length, height=args.height)
-        print(f"MuJoCo, linear dampers: {sim.speed:.3f} m/s (ratio {sim.ratio_min:.4f})")
+        print(f"MuJoCo, linear dampers: {sim.speed:.3f} m/s (ratio {sim.ratio_min:.4f}){_END if sim.at_end else ''}")
         sweeps["MuJoCo, linear"] = sim
         if args.rebound_share != 0.5 or np.isfinite(args.knee):
             damper = vv.Damper(rebound_share=args.rebound_share, knee=args.knee, knee_ratio=args.knee_ratio)
@@ -211,7 +212,7 @@ def flat_ride_command(args) -> int:
                                       vv.Corner(rear.mu, rear.ks, rear.cs, rear.kt, damper=damper))
             sim_nl = simulated_residual_pitch(nonlinear, speeds, bump_length=args.bump_length, height=args.height)
             print(f"MuJoCo, damper rebound share {args.rebound_share:g}, knee {args.knee:g} m/s: "
-                  f"{sim_nl.speed:.3f} m/s (ratio {sim_nl.ratio_min:.4f})")
+                  f"{sim_nl.speed:.3f} m/s (ratio {sim_nl.ratio_min:.4f}){_END if sim_nl.at_end else ''}")
             sweeps["MuJoCo, nonlinear damper"] = sim_nl
     def draw():
         import matplotlib.pyplot as plt

@@ -263,6 +263,7 @@ class FlatRide:
         simulations); ``ratio_min`` its ratio.
     catch_up_cycles : front ride cycles (:func:`ride_frequencies`) after which the rear catches up with the front at
         that speed, ``f_f t_c`` with ``t_c`` of :func:`catch_up_time` (nan when the rear is not the faster end).
+    at_end : the least ratio of the sweep lies at one of its ends, so the minimum may lie outside the range.
     """
 
     speeds: np.ndarray
@@ -270,6 +271,7 @@ class FlatRide:
     speed: float
     ratio_min: float
     catch_up_cycles: float = float("nan")
+    at_end: bool = False
 
 
 def _catch_up_cycles(car, speed) -> float:
@@ -391,7 +393,7 @@ def flat_ride_speed(car, speed_range=(5.0, 60.0), *, bump_length: float = 0.5, g
             d = a + g * (b - a)
             fd = twin.ratio(math.exp(d), length)
     best = math.exp(0.5 * (a + b))
-    return FlatRide(speeds, ratio, best, twin.ratio(best, length), _catch_up_cycles(car, best))
+    return FlatRide(speeds, ratio, best, twin.ratio(best, length), _catch_up_cycles(car, best), i in (0, grid - 1))
 
 
 # ----------------------------------------------------------------------------------------------- simulation
@@ -457,4 +459,4 @@ def simulated_residual_pitch(car, speeds, *, bump_length: float = 0.5, height: f
         coef = np.polyfit(x, y, 2)
         if coef[0] > 0:
             best = float(np.exp(np.clip(-coef[1] / (2 * coef[0]), x[0], x[-1])))
-    return FlatRide(speeds, ratio, best, float(ratio[i]), _catch_up_cycles(car, best))
+    return FlatRide(speeds, ratio, best, float(ratio[i]), _catch_up_cycles(car, best), i in (0, speeds.size - 1))
