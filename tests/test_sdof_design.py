@@ -111,7 +111,8 @@ def test_mujoco_regularized_friction_follows_the_coulomb_closed_form():
     assert np.all(np.abs(x[found] - predicted["positions"]) <= np.cumsum(2 * vf**2 / accel)), x[found]
     assert np.all(np.abs(trajectory.t[found] - release - predicted["times"]) <= window + 2 * dt)
     assert abs(x[found[-1]]) <= d
-    print(f"Coulomb in MuJoCo: stop position errors / d {np.abs(x[found] - predicted['positions']) / d}")
+    print(f"Coulomb in MuJoCo: stop position errors / d {np.abs(x[found] - predicted['positions']) / d}, bars / d "
+          f"{np.cumsum(2 * vf**2 / accel) / d}")
 
 
 # --- ramp and polynomial inputs ---------------------------------------------------------------------------------
@@ -202,7 +203,8 @@ def test_identify_step_recovers_a_mujoco_one_eighth_car():
     result = identify_step(trajectory.t, trajectory.body_disp)
     assert result["zeta"] == pytest.approx(zeta, rel=1e-3) and result["wn"] == pytest.approx(wn, rel=1e-3)
     assert result["final_value"] == pytest.approx(force / car.k, rel=1e-3)
-    print(f"step identification from MuJoCo: zeta {result['zeta'] / zeta - 1:+.2e}, wn {result['wn'] / wn - 1:+.2e}")
+    print(f"step identification from MuJoCo: zeta {result['zeta'] / zeta - 1:+.2e}, wn {result['wn'] / wn - 1:+.2e}, "
+          f"F/k {result['final_value'] / (force / car.k) - 1:+.2e}")
 
 
 def test_expm_equals_the_eigen_decomposition():
