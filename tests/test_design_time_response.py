@@ -80,6 +80,7 @@ def test_bump_design_curve_is_the_best_of_its_grid():
     (lambda: bump_response(OneEighthFamily(), 6.0, 0.3, HEIGHT, 0.0, SPEED), "length"),
     (lambda: bump_response(OneEighthFamily(), 6.0, -0.3, HEIGHT, LENGTH, SPEED), "zeta must be finite numbers >= 0"),
     (lambda: bump_design_curve(OneEighthFamily(), (5.0, 9.0), (0.0, 1.0), HEIGHT, LENGTH, SPEED), "zeta bound"),
+    (lambda: bump_response(OneEighthFamily(), 6.0, 0.3, HEIGHT, LENGTH, SPEED, steps_per_bump=1.5), "steps_per_bump"),
 ])
 def test_bad_bump_inputs_are_refused_by_name(call, match):
     """Asserts bad bump inputs raise ParameterError naming the field."""

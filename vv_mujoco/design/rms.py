@@ -481,6 +481,8 @@ class DesignCurve:
         where it binds form the Pareto front (less travel only at more acceleration).
     family : the design family.
     spring_bounds, damping_bounds : the design box.
+    extra : diagnostics: the solving chart and the comfort optima (``"chart"``, ``"comfort"``), or
+        ``"closed_form"`` and the comfort damping for the white-road quarter car.
     """
 
     travel_budget: np.ndarray

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import positive
+from .._checks import ParameterError, positive
 from ..mdof import expm
 from .rms import DesignChart, _bounds, _check_family, grid_design_curve
 
@@ -99,6 +99,8 @@ def bump_response(family, spring, damping, height: float, length: float, speed: 
     omega = 2.0 * np.pi * v / length
     bump_time = length / v
     wn = family.natural_frequencies(spring, damping)
+    if isinstance(steps_per_bump, bool) or not isinstance(steps_per_bump, (int, np.integer)) or steps_per_bump < 2:
+        raise ParameterError(f"steps_per_bump must be a whole number >= 2, got {steps_per_bump!r}")
     steps = max(int(steps_per_bump), int(np.ceil(40 * bump_time * wn.max() / (2 * np.pi))))
     dt = bump_time / steps
     total = bump_time + 2.0 * 2.0 * np.pi / wn.min() if duration is None else positive("duration", duration, "s")
