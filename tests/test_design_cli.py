@@ -1,33 +1,28 @@
-"""Tests of vv_mujoco.design.cli through a standalone argparse parser (the way vv_mujoco.cli hooks it in).
+"""Tests of ``vv-mujoco design ...`` (vv_mujoco.design.cli, registered on the parser of vv_mujoco.cli).
 
 Each command's printed optimum is checked against an independent closed form; the figures are drawn to files.
 """
 
 from __future__ import annotations
 
-import argparse
 import re
 
 import numpy as np
 import pytest
 
-from vv_mujoco.design.cli import add_design_commands, main
+from vv_mujoco.cli import build_parser, main
 
 
 def _run(argv, capsys):
-    parser = argparse.ArgumentParser(prog="vv-mujoco")
-    add_design_commands(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(["design", *argv])
+    args = build_parser().parse_args(["design", *argv])
     code = args.func(args)
     return code, capsys.readouterr().out
 
 
 def test_help_shows_every_default_with_its_unit(capsys):
     """Asserts `design rms --help` lists the defaults (ArgumentDefaultsHelpFormatter) and the units of the options."""
-    parser = argparse.ArgumentParser(prog="vv-mujoco")
-    add_design_commands(parser.add_subparsers(dest="command", required=True))
     with pytest.raises(SystemExit):
-        parser.parse_args(["design", "rms", "--help"])
+        build_parser().parse_args(["design", "rms", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     for fragment in ("(default: 20.0)", "speed [m/s]", "suspension stiffness range [N/m]", "damping range [N s/m]",
                      "natural frequency range [Hz]", "travel budget to report the optimum at [mm]"):
@@ -71,18 +66,18 @@ def test_invariant_spring_and_flat_ride_commands(capsys, tmp_path):
 
 def test_bad_input_exits_2_with_one_line(capsys):
     """Asserts a refused input exits with status 2 and one error line naming the field."""
-    assert main(["spring", "series", "--", "-5"]) == 2
+    assert main(["design", "spring", "series", "--", "-5"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "rates[0]" in err[0]
 
 
 def test_the_design_package_imports_neither_mujoco_nor_matplotlib():
-    """Asserts importing vv_mujoco.design, vv_mujoco.mdof and the CLI module loads neither mujoco nor matplotlib
-    (the analytic tools stay MuJoCo-free; matplotlib is imported only by design.figures)."""
+    """Asserts importing vv_mujoco.design and vv_mujoco.mdof loads neither mujoco nor matplotlib (the analytic tools
+    stay MuJoCo-free; matplotlib is imported only when a function of vv_mujoco.plots draws)."""
     import subprocess
     import sys
 
-    code = ("import sys, vv_mujoco.design, vv_mujoco.design.cli, vv_mujoco.mdof; "
+    code = ("import sys, vv_mujoco.design, vv_mujoco.mdof; "
             "print('mujoco' in sys.modules, 'matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["False", "False"]

@@ -219,7 +219,7 @@ def test_expm_equals_the_eigen_decomposition():
 
 @pytest.mark.parametrize("call, match", [
     (lambda: coulomb_stops(2.0, 0.1, 0.0), "friction_disp"),
-    (lambda: coulomb_free_response([-1.0], 2.0, 0.1, 0.01), "t must be finite"),
+    (lambda: coulomb_free_response([-1.0], 2.0, 0.1, 0.01), r"t\[0\] must be a finite number >= 0 s"),
     (lambda: polynomial_response([0.0], 0.3, 1.0, []), "coefficients"),
     (lambda: settling_time(0.0, 1.0), "zeta"),
     (lambda: settling_time(0.3, 1.0, band=1.5), "band"),

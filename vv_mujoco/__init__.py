@@ -15,11 +15,13 @@ Use it as ``import vv_mujoco as vv``:
   shared by :meth:`LinearModel.rms` and the LQR's expected cost, in :mod:`vv_mujoco.response`;
 * the MuJoCo side: :func:`build_model` and :class:`Simulator` (runs, batched rollouts, MuJoCo's own eigenvalues),
   and tire-road separation maps in :mod:`vv_mujoco.separation`;
+* the book's analysis and design tools (RMS and bump optimization, invariant frequencies, vibration absorber, flat
+  ride, springs and dampers) in :mod:`vv_mujoco.design`, and generic n-DOF systems in :mod:`vv_mujoco.mdof`;
 * every figure (matplotlib, the ``plot`` extra) in :mod:`vv_mujoco.plots`.
 
-The analytic modules (params, elements, linear, response, sdof, roads, metrics, control) never import MuJoCo;
-``import vv_mujoco`` loads MuJoCo lazily, on first use of :func:`build_model` or :class:`Simulator`. Units are SI;
-the sign convention and the corner names are written once in :mod:`vv_mujoco.params`.
+The analytic modules (params, elements, linear, response, sdof, mdof, roads, metrics, control, design) never import
+MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily, on first use of :func:`build_model` or :class:`Simulator`. Units are
+SI; the sign convention and the corner names are written once in :mod:`vv_mujoco.params`.
 Without a display, importing the package picks a headless OpenGL backend for MuJoCo's renderer (EGL, else
 OSMesa; :mod:`vv_mujoco._gl`), so it should be imported before MuJoCo.
 """
@@ -28,7 +30,7 @@ from ._gl import choose_backend as _choose_backend
 
 _choose_backend()  # before anything imports MuJoCo, which reads MUJOCO_GL once
 
-from . import control, elements, metrics, presets, roads, sdof
+from . import control, design, elements, mdof, metrics, presets, roads, sdof
 from ._checks import ParameterError
 from .elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 from .linear import LinearModel, Mode, StateSpace
@@ -43,7 +45,7 @@ _LAZY = {"build_model": "mjcf", "Simulator": "sim", "Trajectory": "sim", "Simula
 
 __all__ = ["OneEighthCar", "QuarterCar", "Corner", "BicycleCar", "HalfCar", "FullCar", "LinearModel", "Mode",
            "StateSpace", "RoadPSD", "Profile", "ParameterError", "free_response", "step_metrics", "step_response",
-           "transmissibility", "presets", "roads", "sdof", "control", "elements", "metrics", "BumpStops", "Damper",
+           "transmissibility", "presets", "roads", "sdof", "design", "mdof", "control", "elements", "metrics", "BumpStops", "Damper",
            "SemiActiveDamper", "MRDamper", *_LAZY]
 
 

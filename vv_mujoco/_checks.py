@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["ParameterError", "finite", "positive", "nonnegative", "in_range", "one_of", "integer", "array",
+__all__ = ["ParameterError", "finite", "positive", "nonnegative", "in_range", "one_of", "integer", "array", "interval",
            "writable_path"]
 
 
@@ -91,6 +91,14 @@ def integer(name: str, value, low: int, high: float, unit: str = "") -> int:
     if x != int(x):
         raise ParameterError(f"{name} must be an integer in [{low}, {high}] {unit}, got {value!r}".rstrip())
     return int(x)
+
+
+def interval(name: str, bounds, unit: str = "") -> tuple[float, float]:
+    """Return ``bounds`` as ``(low, high)`` floats; raise unless both are > 0 and ``low < high``."""
+    low, high = (positive(f"{name} bound", b, unit) for b in bounds)
+    if high <= low:
+        raise ParameterError(f"{name} bounds must be increasing, got {bounds!r} {unit}")
+    return low, high
 
 
 def _shape_phrase(ndims, nonempty: bool) -> str:

@@ -1,4 +1,4 @@
-"""Command line: ``vv-mujoco demo``, ``validate``, ``rollout``, ``separation`` and ``hysteresis``.
+"""Command line: ``vv-mujoco demo``, ``validate``, ``rollout``, ``separation``, ``hysteresis`` and ``design ...``.
 
 The CLI is thin: it calls :mod:`vv_mujoco.validate` or the environments of :mod:`vv_mujoco.envs` and prints; errors
 of the package print one line and exit 2. Output files are checked (their folders created) before any work is done.
@@ -14,6 +14,7 @@ import numpy as np
 
 from . import presets
 from ._checks import ParameterError, writable_path
+from .design.cli import add_design_commands
 
 PRESETS = tuple(presets.__all__)
 """The parameter sets of :mod:`vv_mujoco.presets`, by function name (``--model`` choices)."""
@@ -281,6 +282,7 @@ def build_parser() -> argparse.ArgumentParser:
     hys.add_argument("--freqs", type=float, nargs="+", default=[0.5, 1.0, 2.0, 4.0], help="frequencies [Hz]")
     hys.add_argument("--plot", default="vv_hysteresis.png", help="output image path")
     hys.set_defaults(func=hysteresis_command)
+    add_design_commands(sub)
     return parser
 
 

@@ -11,8 +11,7 @@
 * :mod:`~vv_mujoco.design.flat_ride`: flat ride tuning of the bicycle car (ch. 13): uncoupling, dynamic index,
   Olley's rules, the catch-up of the rear and the flat-ride speed, linear and (simulated) nonlinear dampers.
 * :mod:`~vv_mujoco.design.springs`: spring and damper calculators (ch. 1 and 4).
-* :mod:`~vv_mujoco.design.figures`: the charts (matplotlib, imported only there); :mod:`~vv_mujoco.design.cli`: the
-  ``vv-mujoco design`` commands.
+* :mod:`~vv_mujoco.design.cli`: the ``vv-mujoco design`` commands; their figures are drawn by :mod:`vv_mujoco.plots`.
 
 The generic n-DOF tools are in :mod:`vv_mujoco.mdof` and the chapter-6 one-DOF additions (Coulomb friction, ramp and
 polynomial inputs, exact settling time, step identification) in :mod:`vv_mujoco.sdof`. Everything here but
@@ -25,7 +24,7 @@ from .absorber import (absorber_frf, absorber_system, den_hartog, quarter_car_wi
                        tune_absorber)
 from .families import OneEighthFamily, QuarterCarFamily
 from .flat_ride import (catch_up_speed, catch_up_time, coupling, dynamic_index, flat_ride_speed, olley_criteria,
-                        residual_pitch, ride_frequencies, simulated_residual_pitch, uncoupled_rear_rate)
+                        pitch_response, residual_pitch, ride_frequencies, simulated_residual_pitch, uncoupled_rear_rate)
 from .invariant import invariant_frequencies, natural_frequencies
 from .rms import (DesignChart, DesignCurve, comfort_optimal_damping, design_chart, design_curve, grid_design_curve,
                   quarter_car_white_variances, white_velocity_intensity, white_velocity_road)
@@ -37,5 +36,5 @@ __all__ = ["absorber", "families", "flat_ride", "invariant", "rms", "springs", "
            "white_velocity_road", "bump_response", "bump_design_chart", "bump_design_curve", "natural_frequencies",
            "invariant_frequencies", "den_hartog", "tune_absorber", "absorber_frf", "absorber_system",
            "quarter_car_with_absorber", "quarter_car_with_seat", "coupling", "uncoupled_rear_rate", "dynamic_index",
-           "ride_frequencies", "olley_criteria", "catch_up_time", "catch_up_speed", "residual_pitch",
+           "ride_frequencies", "olley_criteria", "catch_up_time", "catch_up_speed", "pitch_response", "residual_pitch",
            "flat_ride_speed", "simulated_residual_pitch"]

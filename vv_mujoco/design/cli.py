@@ -1,53 +1,56 @@
 """``vv-mujoco design ...``: the design tools from the command line (print the optimum, draw the figure).
 
 :func:`add_design_commands` registers the ``design`` subparser, with the subcommands ``rms``, ``bump``,
-``invariant``, ``absorber``, ``flat-ride`` and ``spring``, on an ``argparse`` subparsers object; each subcommand sets
-``func`` to a function of the parsed arguments returning the exit code. :func:`main` runs them standalone
-(``python -m vv_mujoco.design.cli rms --help``). Package errors (:class:`vv_mujoco.ParameterError`) print one line and
-exit 2.
+``invariant``, ``absorber``, ``flat-ride`` and ``spring``, on the subparsers of ``vv-mujoco``
+(:func:`vv_mujoco.cli.build_parser`); each subcommand sets ``func`` to a function of the parsed arguments returning
+the exit code. The figures are drawn by :mod:`vv_mujoco.plots`.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
+import functools
 
 import numpy as np
 
-from .._checks import ParameterError
+from .._checks import writable_path
+from ..presets import passenger_quarter_car
 
-__all__ = ["add_design_commands", "main"]
+__all__ = ["add_design_commands"]
 
 _FORMATTER = argparse.ArgumentDefaultsHelpFormatter
 _END = " (at the end of the speed range: the minimum may lie beyond it; widen --speed-range)"
-_PASSENGER = {"ms": 375.0, "mu": 45.0, "ks": 20e3, "cs": 1.5e3, "kt": 200e3}  # vv.presets.passenger_quarter_car
+_PASSENGER = passenger_quarter_car()
+
+
+def _plot_checked_first(command):
+    """``command`` with its ``--plot`` path checked before any work (a bad path fails at once, not after it)."""
+    @functools.wraps(command)
+    def run(args) -> int:
+        if args.plot:
+            writable_path("--plot", args.plot)
+        return command(args)
+
+    return run
 
 
 def _save(path, draw) -> None:
-    """Draw with matplotlib (Agg) into ``path``; nothing when ``path`` is empty."""
-    if not path:
-        return
-    try:
-        import matplotlib
+    """Draw (``draw()`` returns the axes) and write the figure to ``path``; nothing when ``path`` is empty."""
+    if path:
+        from .. import plots
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as error:
-        raise ParameterError("the plot needs matplotlib: pip install 'vv_mujoco[plot]'") from error
-    ax = draw()
-    ax.figure.tight_layout()
-    ax.figure.savefig(path, dpi=110)
-    plt.close(ax.figure)
+        plots.save(draw(), path)
+        print(f"plot written to {path}")
     print(f"plot written to {path}")
 
 
 def _car_arguments(parser, *, damping=True) -> None:
-    parser.add_argument("--ms", type=float, default=_PASSENGER["ms"], help="sprung mass [kg]")
-    parser.add_argument("--mu", type=float, default=_PASSENGER["mu"], help="unsprung mass [kg]")
-    parser.add_argument("--kt", type=float, default=_PASSENGER["kt"], help="tire stiffness [N/m]")
+    parser.add_argument("--ms", type=float, default=_PASSENGER.ms, help="sprung mass [kg]")
+    parser.add_argument("--mu", type=float, default=_PASSENGER.mu, help="unsprung mass [kg]")
+    parser.add_argument("--kt", type=float, default=_PASSENGER.kt, help="tire stiffness [N/m]")
     if damping:
-        parser.add_argument("--ks", type=float, default=_PASSENGER["ks"], help="suspension stiffness [N/m]")
-        parser.add_argument("--cs", type=float, default=_PASSENGER["cs"], help="suspension damping [N s/m]")
+        parser.add_argument("--ks", type=float, default=_PASSENGER.ks, help="suspension stiffness [N/m]")
+        parser.add_argument("--cs", type=float, default=_PASSENGER.cs, help="suspension damping [N s/m]")
 
 
 def _design_box_arguments(parser) -> None:
@@ -97,10 +100,11 @@ def _print_curve(curve, budget_mm, kind) -> int:
     return 0
 
 
+@_plot_checked_first
 def rms_command(args) -> int:
     """RMS optimization (§8.4, §9): the optimal design curve and the optimum at a travel budget."""
     from ..roads import RoadPSD
-    from .figures import plot_design_chart
+    from ..plots import plot_design_chart
     from .rms import design_chart, design_curve, white_velocity_road
 
     family, k_box, c_box = _family_and_box(args)
@@ -124,9 +128,10 @@ def rms_command(args) -> int:
     return code
 
 
+@_plot_checked_first
 def bump_command(args) -> int:
     """Time-response optimization on a cosine bump (§8.5): least peak acceleration for each peak travel."""
-    from .figures import plot_design_chart
+    from ..plots import plot_design_chart
     from .time_response import bump_design_chart, bump_design_curve
 
     family, k_box, c_box = _family_and_box(args)
@@ -143,10 +148,11 @@ def bump_command(args) -> int:
     return code
 
 
+@_plot_checked_first
 def invariant_command(args) -> int:
     """Natural and invariant frequencies of a quarter car (§9.4)."""
     from ..params import QuarterCar
-    from .figures import plot_invariant_frf
+    from ..plots import plot_invariant_frf
     from .invariant import INVARIANT_OUTPUTS, invariant_frequencies, natural_frequencies
 
     car = QuarterCar(args.ms, args.mu, args.ks, args.cs, args.kt)
@@ -159,10 +165,11 @@ def invariant_command(args) -> int:
     return 0
 
 
+@_plot_checked_first
 def absorber_command(args) -> int:
     """Den Hartog's optimal absorber (§9.5) and its tuning for a primary mass-spring."""
     from .absorber import den_hartog, tune_absorber
-    from .figures import plot_absorber_frf
+    from ..plots import plot_absorber_frf
 
     opt = den_hartog(args.mass_ratio)
     print(f"mass ratio {args.mass_ratio:g}: tuning f = w2/w1 = {opt['freq_ratio']:.5f}, damping c/(2 m2 w1) = "
@@ -175,11 +182,12 @@ def absorber_command(args) -> int:
     return 0
 
 
+@_plot_checked_first
 def flat_ride_command(args) -> int:
     """Flat ride tuning of a bicycle car (ch. 13): Olley's rules and the flat-ride speed."""
     import vv_mujoco as vv
 
-    from .figures import plot_flat_ride, plot_pitch_responses
+    from ..plots import plot_flat_ride_study
     from .flat_ride import (coupling, dynamic_index, flat_ride_speed, olley_criteria, ride_frequencies,
                             simulated_residual_pitch)
 
@@ -214,15 +222,7 @@ def flat_ride_command(args) -> int:
             print(f"MuJoCo, damper rebound share {args.rebound_share:g}, knee {args.knee:g} m/s: "
                   f"{sim_nl.speed:.3f} m/s (ratio {sim_nl.ratio_min:.4f}){_END if sim_nl.at_end else ''}")
             sweeps["MuJoCo, nonlinear damper"] = sim_nl
-    def draw():
-        import matplotlib.pyplot as plt
-
-        _, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5))
-        plot_pitch_responses(car, [sweep.speed / 1.6, sweep.speed, 1.6 * sweep.speed],
-                             bump_length=args.bump_length, height=args.height, ax=left)
-        return plot_flat_ride(sweeps, ax=right)
-
-    _save(args.plot, draw)
+    _save(args.plot, lambda: plot_flat_ride_study(car, sweeps, bump_length=args.bump_length, height=args.height))
     return 0
 
 
@@ -338,19 +338,3 @@ def add_design_commands(subparsers) -> argparse.ArgumentParser:
         p.add_argument("rates", type=float, nargs="+", help="stiffnesses [N/m] or damping coefficients [N s/m]")
     sp.set_defaults(func=spring_command)
     return design
-
-
-def main(argv=None) -> int:
-    """Run the design commands standalone: ``python -m vv_mujoco.design.cli SUBCOMMAND ...``."""
-    parser = argparse.ArgumentParser(prog="vv-mujoco", formatter_class=_FORMATTER)
-    add_design_commands(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(["design", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        return args.func(args)
-    except ParameterError as error:
-        print(f"vv-mujoco design: error: {error}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -24,7 +24,7 @@ import numpy as np
 from .._checks import ParameterError, nonnegative, positive
 from ..params import OneEighthCar, QuarterCar
 
-__all__ = ["OneEighthFamily", "QuarterCarFamily", "as_design_arrays"]
+__all__ = ["OneEighthFamily", "QuarterCarFamily", "as_design_arrays", "check_family"]
 
 _OUTPUTS_18 = ("body_accel", "body_disp", "suspension_travel")
 _OUTPUTS_QC = ("body_accel", "body_disp", "wheel_disp", "wheel_accel", "suspension_travel", "tire_deflection",
@@ -311,3 +311,10 @@ class QuarterCarFamily:
         C[:, 1, 0], C[:, 1, 1] = 1.0, -1.0
         D = np.zeros((n, 2, 2))
         return A, B, C, D
+
+
+def check_family(family):
+    """Return ``family``; raise :class:`~vv_mujoco.ParameterError` unless it is a design family of this module."""
+    if not isinstance(family, (OneEighthFamily, QuarterCarFamily)):
+        raise ParameterError(f"family must be a OneEighthFamily or a QuarterCarFamily, got {type(family).__name__}")
+    return family

@@ -43,12 +43,12 @@ import numpy as np
 import scipy.linalg
 from scipy.integrate import trapezoid
 
-from .._checks import ParameterError, nonnegative, positive
+from .._checks import ParameterError, interval, nonnegative, positive
 from ..linear import LinearModel
 from ..mdof import expm
 from ..params import BicycleCar
 
-__all__ = ["coupling", "uncoupled_rear_rate", "dynamic_index", "ride_frequencies", "olley_criteria",
+__all__ = ["pitch_response", "coupling", "uncoupled_rear_rate", "dynamic_index", "ride_frequencies", "olley_criteria",
            "catch_up_time", "catch_up_speed", "residual_pitch", "flat_ride_speed",
            "simulated_residual_pitch", "FlatRide"]
 
@@ -371,9 +371,7 @@ def flat_ride_speed(car, speed_range=(5.0, 60.0), *, bump_length: float = 0.5, g
     ----------
     Jazar & Marzbani (2024), §13.2.
     """
-    lo, hi = (positive("speed bound", s, "m/s") for s in speed_range)
-    if hi <= lo:
-        raise ParameterError(f"speed_range must be increasing, got {speed_range!r} m/s")
+    lo, hi = interval("speed_range", speed_range, "m/s")
     twin = _Twin(car)
     length = positive("bump_length", bump_length, "m")
     speeds = np.geomspace(lo, hi, grid)
@@ -394,6 +392,57 @@ def flat_ride_speed(car, speed_range=(5.0, 60.0), *, bump_length: float = 0.5, g
             fd = twin.ratio(math.exp(d), length)
     best = math.exp(0.5 * (a + b))
     return FlatRide(speeds, ratio, best, twin.ratio(best, length), _catch_up_cycles(car, best), i in (0, grid - 1))
+
+
+def pitch_response(car, speed: float, *, bump_length: float = 0.5, height: float = 0.02, duration: float = 4.0,
+                   dt: float = 5e-4) -> tuple[np.ndarray, np.ndarray]:
+    """Pitch-induced corner motion ``L theta / 2`` [m] of the linear twin after a cosine bump (front, then rear).
+
+    Parameters
+    ----------
+    car : BicycleCar
+    speed : float
+        Speed [m/s], > 0.
+    bump_length, height : float
+        Bump length and height [m], > 0.
+    duration : float
+        Time after the front wheel meets the bump [s], > 0.
+    dt : float
+        Output step [s], > 0; the road is held constant over each step (zero-order hold), so the response is exact
+        to ``O(dt)`` (the residual ratio of :func:`residual_pitch` is exact).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Times [s] and ``L theta / 2`` [m].
+    """
+    car = _check_car(car)
+    speed = positive("speed", speed, "m/s")
+    bump_length = positive("bump_length", bump_length, "m")
+    height = positive("height", height, "m")
+    duration = positive("duration", duration, "s")
+    dt = positive("dt", dt, "s")
+    ss = LinearModel(car).state_space()
+    names = list(ss.inputs)
+    t = np.linspace(0.0, duration, int(round(duration / dt)) + 1)
+    step = t[1] - t[0]
+    omega = 2 * np.pi * speed / bump_length
+    u = np.zeros((t.size, len(names)))
+    for corner, delay in (("front", 0.0), ("rear", (car.a1 + car.a2) / speed)):
+        tau = t - delay
+        on = (tau >= 0) & (tau <= bump_length / speed)
+        u[on, names.index(f"road_{corner}")] = 0.5 * height * (1 - np.cos(omega * tau[on]))
+        if f"road_rate_{corner}" in names:
+            u[on, names.index(f"road_rate_{corner}")] = 0.5 * height * omega * np.sin(omega * tau[on])
+    phi = expm(ss.A * step)
+    gamma = np.linalg.solve(ss.A, (phi - np.eye(len(phi))) @ ss.B)
+    pitch = list(ss.states).index("pitch")
+    x = np.zeros(len(phi))
+    theta = np.empty(t.size)
+    for k in range(t.size):
+        theta[k] = x[pitch]
+        x = phi @ x + gamma @ u[k]
+    return t, 0.5 * (car.a1 + car.a2) * theta
 
 
 # ----------------------------------------------------------------------------------------------- simulation

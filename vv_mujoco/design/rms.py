@@ -55,9 +55,9 @@ import numpy as np
 import scipy.integrate
 import scipy.interpolate
 
-from .._checks import ParameterError, one_of, positive
+from .._checks import ParameterError, interval, one_of, positive
 from ..roads import RoadPSD
-from .families import OneEighthFamily, QuarterCarFamily
+from .families import OneEighthFamily, QuarterCarFamily, check_family
 
 __all__ = [
     "white_velocity_intensity",
@@ -212,12 +212,6 @@ def _check_road(road) -> RoadPSD:
     return road
 
 
-def _check_family(family):
-    if not isinstance(family, (OneEighthFamily, QuarterCarFamily)):
-        raise ParameterError(f"family must be a OneEighthFamily or a QuarterCarFamily, got {type(family).__name__}")
-    return family
-
-
 def _closed_form_applies(road) -> bool:
     """Whether the road is white velocity without band limits (the closed forms apply)."""
     return road.w == 2.0 and road.n_min is None and road.n_max is None
@@ -257,7 +251,7 @@ def rms(family, spring, damping, road: RoadPSD, speed: float, *, outputs=(ACCEL,
         For bad input, or when a variance is unbounded for this road (the 1/8 car's acceleration without
         ``n_max``, an undamped design).
     """
-    family = _check_family(family)
+    family = check_family(family)
     road = _check_road(road)
     speed = positive("speed", speed, "m/s")
     method = one_of("method", method, {"auto", "spectral", "closed_form"})
@@ -391,13 +385,6 @@ def design_chart(family, springs, dampings, road: RoadPSD, speed: float) -> Desi
     return DesignChart(family, springs, dampings, values[ACCEL], values[TRAVEL], "rms")
 
 
-def _bounds(name, bounds, unit):
-    lo, hi = (positive(f"{name} bound", b, unit) for b in bounds)
-    if hi <= lo:
-        raise ParameterError(f"{name} bounds must be increasing, got {bounds!r} {unit}")
-    return lo, hi
-
-
 def _golden_min(fun, lo, hi, iterations=48):
     """Vectorized golden-section minimization of ``fun(x)`` (arrays) on ``[lo, hi]`` (arrays)."""
     a, b = lo.copy(), hi.copy()
@@ -446,9 +433,9 @@ def comfort_optimal_damping(family, springs, road: RoadPSD, speed: float, dampin
     ----------
     Jazar & Marzbani (2024), §8.4 and §9; Gobbi & Mastinu (2001) for the closed form.
     """
-    family = _check_family(family)
+    family = check_family(family)
     springs = np.atleast_1d(np.asarray(springs, dtype=float))
-    lo, hi = _bounds(family.damping_name, damping_bounds, family.damping_unit)
+    lo, hi = interval(family.damping_name, damping_bounds, family.damping_unit)
     if isinstance(family, QuarterCarFamily) and family.ct == 0 and _closed_form_applies(road):
         c = springs * np.sqrt((family.ms + family.mu) / family.kt)
         damping = np.clip(c, lo, hi)
@@ -539,11 +526,11 @@ def design_curve(family, road: RoadPSD, speed: float, spring_bounds, damping_bou
     ----------
     Jazar & Marzbani (2024), §8.4 and §9.
     """
-    family = _check_family(family)
+    family = check_family(family)
     road = _check_road(road)
     speed = positive("speed", speed, "m/s")
-    k_lo, k_hi = _bounds(family.spring_name, spring_bounds, family.spring_unit)
-    c_lo, c_hi = _bounds(family.damping_name, damping_bounds, family.damping_unit)
+    k_lo, k_hi = interval(family.spring_name, spring_bounds, family.spring_unit)
+    c_lo, c_hi = interval(family.damping_name, damping_bounds, family.damping_unit)
     ks = np.geomspace(k_lo, k_hi, grid[0])
     cs = np.geomspace(c_lo, c_hi, grid[1])
     chart = design_chart(family, ks, cs, road, speed)

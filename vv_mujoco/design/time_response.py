@@ -26,9 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import ParameterError, positive
+from .._checks import ParameterError, interval, positive
 from ..mdof import expm
-from .rms import DesignChart, _bounds, _check_family, grid_design_curve
+from .families import check_family
+from .rms import DesignChart, grid_design_curve
 
 __all__ = ["BumpResponse", "bump_response", "bump_design_chart", "bump_design_curve"]
 
@@ -90,7 +91,7 @@ def bump_response(family, spring, damping, height: float, length: float, speed: 
     -------
     BumpResponse
     """
-    family = _check_family(family)
+    family = check_family(family)
     h = positive("height", height, "m")
     length = positive("length", length, "m")
     v = positive("speed", speed, "m/s")
@@ -165,9 +166,9 @@ def bump_design_curve(family, spring_bounds, damping_bounds, height: float, leng
     ----------
     Jazar & Marzbani (2024), §8.5.
     """
-    family = _check_family(family)
-    springs = np.geomspace(*_bounds(family.spring_name, spring_bounds, family.spring_unit), grid[0])
-    dampings = np.geomspace(*_bounds(family.damping_name, damping_bounds, family.damping_unit), grid[1])
+    family = check_family(family)
+    springs = np.geomspace(*interval(family.spring_name, spring_bounds, family.spring_unit), grid[0])
+    dampings = np.geomspace(*interval(family.damping_name, damping_bounds, family.damping_unit), grid[1])
     chart = bump_design_chart(family, springs, dampings, height, length, speed, **kwargs)
     if travel is None:
         travel = np.geomspace(chart.travel.min(), chart.travel.max(), 30)
