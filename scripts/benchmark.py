@@ -97,7 +97,7 @@ def bench_env(env_id: str, seconds: float) -> dict:
     base = env.unwrapped
     m, fs = base.model, base.frame_skip
     env.reset(seed=0)
-    ctrl = base.cars.control[0].copy()
+    ctrl = base.cars.episode_controls(0).copy()
     nctl = base.max_episode_steps
     initial = base.plant.initial_state
     d = mujoco.MjData(m)
@@ -156,7 +156,7 @@ def bench_vector(env_id: str, num_envs: int, seconds: float) -> dict:
             envs.step(actions)
 
     plant = cars.plants[0]
-    control = cars.control.copy()
+    control = np.stack([cars.episode_controls(i) for i in range(num_envs)])
     start = np.stack([plant.initial_state] * num_envs)
     states = np.empty((num_envs, cars.nstep, plant.initial_state.size))
     sensors = np.empty((num_envs, cars.nstep, plant.model.nsensordata))

@@ -356,7 +356,7 @@ def test_diverging_simulation_terminates_with_a_finite_observation():
     base = env.unwrapped
     for _ in range(10):
         last, *_ = env.step(np.zeros(1, dtype=np.float32))
-    base.cars.states[0, 10 * base.frame_skip - 1, 1:3] = np.nan
+    base.cars.state(0)[1:3] = np.nan  # a view of the record the next period starts from
     obs, reward, terminated, truncated, info = env.step(np.zeros(1, dtype=np.float32))
     assert terminated and info["diverged"] and info["episode_metrics"]["diverged"]
     assert np.array_equal(obs, last) and np.isfinite(obs).all()

@@ -115,12 +115,15 @@ class Cars:
                      force_limit=act.force_limit, damping_range=damping)
 
     def _allocate(self) -> None:
-        n, nstep, nc, plant = self.n, self.nstep, self.nc, self.plants[0]
+        n, nc, plant = self.n, self.nc, self.plants[0]
         nu, nstate, nsens = plant.model.nu, plant.initial_state.size, plant.model.nsensordata
-        self.control = np.zeros((n, nstep, nu))
-        self.states = np.empty((n, nstep, nstate))
-        self.sensors = np.empty((n, nstep, nsens))
+        # period-major records, (control step, car, physics step of the period, ...): a period of all the cars is one
+        # contiguous block, which the rollout reads and writes in place
+        self.control = np.zeros((self.nctl, n, self.fs, nu))
+        self.states = np.empty((self.nctl, n, self.fs, nstate))
+        self.sensors = np.empty((self.nctl, n, self.fs, nsens))
         self.start = np.empty((n, nstate))
+        self.x0 = np.empty((n, nstate))
         self.chunk = (np.empty((n, self.fs, nu)), np.empty((n, self.fs, nstate)), np.empty((n, self.fs, nsens)))
         self.M = np.empty((n, nsens, self.signals.ncolumns))
         self.b = np.empty((n, self.signals.ncolumns))
@@ -173,7 +176,7 @@ class Cars:
         road, speed = RoadInput(episode.road), Speed(episode.speed)
         t_mid = (np.arange(self.nstep) + 0.5) * self.physics_dt
         z, rate = road.at(plant.layout, speed, t_mid)
-        self.control[i] = plant.tire_controls(z, rate)
+        self.control[:, i] = plant.tire_controls(z, rate).reshape(self.nctl, self.fs, -1)
         t_ctl = np.arange(self.nctl + 1) * self.dt
         self.road_now[i] = road.at(plant.layout, speed, t_ctl)[0]
         npv = self.config.observation.preview_points
@@ -188,7 +191,7 @@ class Cars:
         self.fbuf[i] = 0.0
         self.returns[i] = 0.0
         self.strikes[i] = 0
-        sensors = plant.sensors_at(plant.initial_state, self.control[i, 0, :plant.model.nu])
+        sensors = plant.sensors_at(plant.initial_state, self.control[0, i, 0, :plant.model.nu])
         self._observe(slice(i, i + 1), np.matmul(sensors[None, None], self.M[i:i + 1])[:, 0] + self.b[i:i + 1],
                       plant.initial_state[None], self.work)
         return self.obs[i], episode.info
@@ -276,32 +279,25 @@ class Cars:
     def _step(self, commands: np.ndarray, sel, together: bool):
         """The rollout of one control period of the cars ``sel``: its start states, and the period's sensors and
         states (written into the episode records)."""
-        fs = self.fs
         if together:
-            a = int(self.k[0]) * fs
-            span = slice(a, a + fs)
-            x0 = self.start if a == 0 else self.states[:, a - 1]
-            if self.n == 1:  # contiguous views of the records: the rollout reads and writes them in place
-                ctrl, states, sensors = self.control[:, span], self.states[:, span], self.sensors[:, span]
-            else:
-                ctrl, states, sensors = self.chunk
-                ctrl[:] = self.control[:, span]
+            k = int(self.k[0])
+            x0 = self.start if k == 0 else self.x0
+            if k:
+                np.copyto(x0, self.states[k - 1, :, -1])
+            ctrl, states, sensors = self.control[k], self.states[k], self.sensors[k]
             ctrl[:, :, self.act_cols] = commands[:, None, :]
-            self.stepper.advance(x0 if x0.flags.c_contiguous else np.ascontiguousarray(x0), ctrl, states, sensors)
-            if self.n > 1:
-                self.control[:, span], self.states[:, span], self.sensors[:, span] = ctrl, states, sensors
+            self.stepper.advance(x0, ctrl, states, sensors)
         else:
             m = sel.size
             ctrl, states, sensors = (buffer[:m] for buffer in self.chunk)
             k = self.k[sel]
-            steps, rows = k[:, None] * fs + np.arange(fs), sel[:, None]
-            ctrl[:] = self.control[rows, steps]
+            ctrl[:] = self.control[k, sel]
             ctrl[:, :, self.act_u] = commands[:, None, :]
             x0 = self.start[sel]
             running = k > 0
-            x0[running] = self.states[sel[running], k[running] * fs - 1]
+            x0[running] = self.states[k[running] - 1, sel[running], -1]
             self.stepper.advance(x0, ctrl, states, sensors, sel)
-            self.control[rows, steps], self.states[rows, steps], self.sensors[rows, steps] = ctrl, states, sensors
+            self.control[k, sel], self.states[k, sel], self.sensors[k, sel] = ctrl, states, sensors
         self.k[sel] += 1
         return x0, sensors, states
 
@@ -328,9 +324,20 @@ class Cars:
         n = int(self.k[i]) * self.fs
         if n == 0:
             raise ParameterError("trajectory() needs at least one step after reset()")
-        plant = self.plants[i]
+        plant, k = self.plants[i], int(self.k[i])
         road = RoadInput(self.episodes[i].road).at(plant.layout, Speed(self.speed[i]), np.arange(n) * self.physics_dt)
-        return plant.trajectory(self.start[i], self.states[i, :n], self.sensors[i, :n], road[0])
+        return plant.trajectory(self.start[i], self.states[:k, i].reshape(n, -1), self.sensors[:k, i].reshape(n, -1),
+                                road[0])
+
+    def state(self, i: int) -> np.ndarray:
+        """Car ``i``'s state at its current control instant (MuJoCo's full physics state)."""
+        k = int(self.k[i])
+        return self.states[k - 1, i, -1] if k else self.start[i]
+
+    def episode_controls(self, i: int) -> np.ndarray:
+        """Car ``i``'s controls of every physics step of its episode, (nstep, nu): the tire inputs and the commands
+        applied so far."""
+        return self.control[:, i].reshape(self.nstep, -1)
 
     def summary(self, i: int, diverged: bool = False) -> dict:
         """Car ``i``'s episode so far: road, steps, bump-stop strikes, return and, unless it diverged, its ride

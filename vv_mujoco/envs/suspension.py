@@ -323,7 +323,7 @@ class SuspensionEnv(gym.Env):
         if self._view is None or self._view[0] is not plant:
             self._view = (plant, VehicleState(plant, plant.make_data()))
         view = self._view[1]
-        plant.set_state(view.data, self.cars.states[0, k * self.frame_skip - 1] if k else self.cars.start[0])
+        plant.set_state(view.data, self.cars.state(0))
         i = min(k * self.frame_skip, self.cars.nstep - 1)
         t = (i + 0.5) * self.physics_dt
         z, rate = RoadInput(self.road).at(plant.layout, Speed(self.speed), t)
@@ -346,8 +346,7 @@ class SuspensionEnv(gym.Env):
             camera = self._camera or ("chase" if self.nc > 1 else "side")
             self._scene = RoadScene(plant.vehicle, RoadInput(self.road), reach, timestep=self.physics_dt,
                                     width=self.width, height=self.height, camera=camera)
-        state = self.cars.states[0, k * self.frame_skip - 1] if k else self.cars.start[0]
-        qpos = state[1:1 + plant.model.nq]
+        qpos = self.cars.state(0)[1:1 + plant.model.nq]
         t = k * self.dt
         s = distances(plant.layout, Speed(self.speed), t)[0]
         road = RoadInput(self.road).at(plant.layout, Speed(self.speed), t)[0][0]

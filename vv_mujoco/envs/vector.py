@@ -105,32 +105,44 @@ class SuspensionVectorEnv(gym.vector.VectorEnv):
         """Advance every car one control period (cars whose episode ended at the previous step are reset instead)."""
         a = check_action(actions, (self.num_envs, self.cars.nc))
         n = self.num_envs
-        stepping = np.flatnonzero(~self._autoreset)
         rewards, terminated, truncated = np.zeros(n), np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
         infos = {}
-        if stepping.size:
-            outcome = self.cars.advance(self.cars.commands(a[stepping], stepping), stepping)
+        ended = np.flatnonzero(self._autoreset)
+        if ended.size:
+            stepping = np.flatnonzero(~self._autoreset)
+            outcome = self.cars.advance(self.cars.commands(a[stepping], stepping), stepping) if stepping.size else None
+        else:  # every car steps: the batch's slices, no indexing
+            stepping = slice(None)
+            outcome = self.cars.advance(self.cars.commands(a))
+        if outcome is not None:
             rewards[stepping] = outcome["reward"]
             terminated[stepping], truncated[stepping] = outcome["terminated"], outcome["truncated"]
-            mask = np.zeros(n, dtype=bool)
-            mask[stepping] = True
-            extra = self.cars.step_values(outcome)
-            for j, key in enumerate(_STEP_KEYS):
-                values = np.zeros(n)
-                values[stepping] = -outcome["terms"][:, j] if j < len(TERMS) else extra[key]
-                infos[key], infos[f"_{key}"] = values, mask
-            for key, name in zip(_FLAG_KEYS, ("strike", "diverged")):
-                values = np.zeros(n, dtype=bool)
-                values[stepping] = outcome[name]
-                infos[key], infos[f"_{key}"] = values, mask
-            for j, i in enumerate(stepping):
-                if terminated[i] or truncated[i]:
-                    summary = self.cars.summary(int(i), bool(outcome["diverged"][j]))
-                    infos = self._add_info(infos, {"episode_metrics": summary}, int(i))
-        for i in np.flatnonzero(self._autoreset):
+            infos = self._step_infos(outcome, stepping)
+            order = np.arange(n)[stepping]
+            for j in np.flatnonzero(outcome["terminated"] | outcome["truncated"]):
+                summary = self.cars.summary(int(order[j]), bool(outcome["diverged"][j]))
+                infos = self._add_info(infos, {"episode_metrics": summary}, int(order[j]))
+        for i in ended:
             infos = self._add_info(infos, self._reset_car(int(i), None), int(i))
         self._autoreset = terminated | truncated
         return self.cars.obs.copy(), rewards, terminated, truncated, infos
+
+    def _step_infos(self, outcome: dict, stepping) -> dict:
+        """The per-step info arrays (one value per car, with its ``_key`` mask) of the cars ``stepping``."""
+        n = self.num_envs
+        values = np.zeros((len(_STEP_KEYS), n))
+        values[:len(TERMS), stepping] = -outcome["terms"].T
+        extra = self.cars.step_values(outcome)
+        for j, key in enumerate(_STEP_KEYS[len(TERMS):], start=len(TERMS)):
+            values[j, stepping] = extra[key]
+        flags = np.zeros((len(_FLAG_KEYS), n), dtype=bool)
+        flags[0, stepping], flags[1, stepping] = outcome["strike"], outcome["diverged"]
+        mask = np.zeros(n, dtype=bool)
+        mask[stepping] = True
+        infos = {}
+        for key, row in zip(_STEP_KEYS + _FLAG_KEYS, [*values, *flags]):
+            infos[key], infos[f"_{key}"] = row, mask
+        return infos
 
     def close_extras(self, **kwargs):
         self.cars.close()
