@@ -1,5 +1,5 @@
-"""The README runs as written: every ```python block executes (blocks in doctest form have their printed results
-checked), and every ``vv-mujoco`` command of a ```bash block exits 0 in a fresh folder.
+"""The README and the pages of docs/ run as written: every ```python block executes (blocks in doctest form have
+their printed results checked), and every ``vv-mujoco`` command of a ```bash block exits 0 in a fresh folder.
 
 The ``pip install`` lines are what runs this suite, and the ``scripts/`` commands are long measurements (the
 documented training run takes minutes); ``tests/test_train.py`` runs both scripts on short settings.
@@ -13,11 +13,14 @@ from pathlib import Path
 
 import pytest
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+PAGES = [README, *sorted((ROOT / "docs").glob("*.md"))]
 
 
 def _blocks(language: str) -> list[str]:
-    return re.findall(rf"^```{language}\n(.*?)^```", README.read_text(), flags=re.S | re.M)
+    return [block for page in PAGES
+            for block in re.findall(rf"^```{language}\n(.*?)^```", page.read_text(), flags=re.S | re.M)]
 
 
 def _commands() -> list[str]:
@@ -45,9 +48,9 @@ def test_python_block_runs_and_prints_what_it_states(index, tmp_path, monkeypatc
     if "render" in block:
         request.getfixturevalue("offscreen_gl")
     if ">>>" not in block:
-        exec(compile(block, f"README.md python block {index}", "exec"), {"__name__": "__readme__"})
+        exec(compile(block, f"python block {index} of README.md and docs/", "exec"), {"__name__": "__readme__"})
         return
-    test = doctest.DocTestParser().get_doctest(block, {}, f"README.md python block {index}", str(README), 0)
+    test = doctest.DocTestParser().get_doctest(block, {}, f"python block {index} of README.md and docs/", str(README), 0)
     runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
     report = io.StringIO()
     runner.run(test, out=report.write)

@@ -41,7 +41,6 @@ def _save(path, draw) -> None:
 
         plots.save(draw(), path)
         print(f"plot written to {path}")
-    print(f"plot written to {path}")
 
 
 def _car_arguments(parser, *, damping=True) -> None:

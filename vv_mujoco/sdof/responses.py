@@ -386,9 +386,3 @@ def log_decrement(zeta: float) -> float:
     """
     zeta = in_range("zeta", zeta, -1.0, 1.0, DIMENSIONLESS, closed=False)
     return 2.0 * math.pi * zeta / math.sqrt((1.0 - zeta) * (1.0 + zeta))
-
-
-# ------------------------------------------------------------------------------------------------------------------
-# Additions for the analysis and design tools (issue 16): Coulomb friction, ramp and polynomial inputs, the exact
-# settling time and the identification of zeta and wn from a measured step response.
-# ------------------------------------------------------------------------------------------------------------------
