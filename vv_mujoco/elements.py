@@ -36,7 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import ParameterError, in_range, nonnegative, positive
+from ._checks import ParameterError, array, in_range, integer, nonnegative, number, positive
+from .bounds import MAX_STATIC_DEFLECTION, RATIO_LIMIT
 
 __all__ = ["BumpStops", "Damper", "SemiActiveDamper", "MRDamper", "STIFF_SLOPE", "damper_force", "stick_slip_law",
            "stiff_laws", "yield_force", "hysteresis_loop", "loop_energy"]
@@ -80,25 +81,37 @@ class BumpStops:
             object.__setattr__(self, name, check(name, getattr(self, name), unit))
         rebound_k = self.k if self.k_rebound is None else positive("k_rebound", self.k_rebound, "N/m")
         object.__setattr__(self, "k_rebound", rebound_k)
+        for name in ("compression", "rebound"):
+            if getattr(self, name) > MAX_STATIC_DEFLECTION:
+                raise ParameterError(f"{name} must be a travel in (0, {MAX_STATIC_DEFLECTION:g}] m (vv_mujoco.bounds."
+                                     f"MAX_STATIC_DEFLECTION), got {getattr(self, name):.6g} m")
+        _like("k_rebound / k", self.k_rebound / self.k, f"k = {self.k:.6g} N/m, k_rebound = {self.k_rebound:.6g} N/m")
 
     def check(self, ks: float, sag: float = math.inf) -> None:
-        """Raise unless both slopes are at least ``ks`` [N/m] and the rebound limit lies within the static spring
-        compression ``sag`` [m]."""
+        """Raise unless both slopes are at least ``ks`` [N/m] and at most ``RATIO_LIMIT ks`` (vv_mujoco.bounds), and
+        the rebound limit lies within the static spring compression ``sag`` [m]."""
+        ks = positive("ks", ks, "N/m")
+        sag = number("sag", sag, "m", allow_inf=True)
         for name in ("k", "k_rebound"):
             if getattr(self, name) < ks:
                 raise ParameterError(f"BumpStops.{name} must be >= the suspension stiffness ks = {ks:.6g} N/m "
                                      f"(the slope beyond the limit replaces ks), got {getattr(self, name):.6g} N/m")
+            if getattr(self, name) > RATIO_LIMIT * ks:
+                raise ParameterError(f"BumpStops.{name} must be <= {RATIO_LIMIT:g} ks = {RATIO_LIMIT * ks:.6g} N/m "
+                                     f"(vv_mujoco.bounds.RATIO_LIMIT), got {getattr(self, name):.6g} N/m")
         if self.rebound > sag:
             raise ParameterError(f"BumpStops.rebound must be in (0, {sag:.6g}] m, the static spring compression "
                                  f"(a larger limit lies beyond the spring's free length), got {self.rebound:.6g} m")
 
     def scaled(self, factor: float) -> "BumpStops":
         """These stops with the stiffnesses multiplied by ``factor`` (limits unchanged)."""
+        factor = positive("factor", factor, "(dimensionless)")
         return BumpStops(self.compression, self.rebound, self.k * factor, self.k_rebound * factor, self.k3 * factor)
 
     def force(self, x, ks: float):
         """The stop force [N] at travel ``x`` [m] from equilibrium, on top of the linear spring ``ks`` [N/m]."""
-        x = np.asarray(x, dtype=float)
+        x = array("x", x, "m")
+        ks = positive("ks", ks, "N/m")
         under = np.minimum(x + self.compression, 0.0)
         over = np.maximum(x - self.rebound, 0.0)
         return -(self.k - ks) * under - (self.k_rebound - ks) * over - self.k3 * (under**3 + over**3)
@@ -144,11 +157,14 @@ class Damper:
 
     def __post_init__(self):
         object.__setattr__(self, "rebound_share", in_range("rebound_share", self.rebound_share, 0.0, 1.0,
-                                                           closed=False))
-        if not (isinstance(self.knee, (int, float)) and self.knee > 0):
-            raise ParameterError(f"knee must be a knee speed > 0 m/s (inf for none), got {self.knee!r}")
-        object.__setattr__(self, "knee", float(self.knee))
-        object.__setattr__(self, "knee_ratio", nonnegative("knee_ratio", self.knee_ratio))
+                                                           "(dimensionless)", closed=False))
+        object.__setattr__(self, "knee", positive("knee", self.knee, "m/s",
+                                                  allow_inf=True))
+        ratio = nonnegative("knee_ratio", self.knee_ratio, "(dimensionless)")
+        if ratio > RATIO_LIMIT:
+            raise ParameterError(f"knee_ratio must be in [0, {RATIO_LIMIT:g}] (dimensionless, vv_mujoco.bounds."
+                                 f"RATIO_LIMIT: the slope beyond the knee over the slope below it), got {ratio:.6g}")
+        object.__setattr__(self, "knee_ratio", ratio)
         object.__setattr__(self, "quadratic", nonnegative("quadratic", self.quadratic, "N s^2/m^2"))
         object.__setattr__(self, "friction", nonnegative("friction", self.friction, "N"))
         object.__setattr__(self, "friction_speed", positive("friction_speed", self.friction_speed, "m/s"))
@@ -160,17 +176,19 @@ class Damper:
 
     def coefficients(self, cs: float) -> tuple[float, float]:
         """Low-speed (bound, rebound) coefficients [N s/m] for the mean coefficient ``cs``."""
+        cs = nonnegative("cs", cs, "N s/m")
         return 2.0 * (1.0 - self.rebound_share) * cs, 2.0 * self.rebound_share * cs
 
     def scaled(self, factor: float) -> "Damper":
         """This law with its quadratic coefficient and friction multiplied by ``factor`` (``cs`` scales with the
         corner)."""
+        factor = positive("factor", factor, "(dimensionless)")
         return Damper(self.rebound_share, self.knee, self.knee_ratio, self.quadratic * factor, self.friction * factor,
                       self.friction_speed)
 
     def force(self, v, cs: float):
         """Damper force [N] at travel rate ``v`` [m/s] for the mean coefficient ``cs`` [N s/m]."""
-        v = np.asarray(v, dtype=float)
+        v = array("v", v, "m/s")
         bound, rebound = self.coefficients(cs)
         c = np.where(v > 0.0, rebound, bound)
         low = np.clip(v, -self.knee, self.knee)
@@ -201,11 +219,11 @@ class SemiActiveDamper:
         object.__setattr__(self, "i_max", positive("i_max", self.i_max, "A"))
 
     def scaled(self, factor: float) -> "SemiActiveDamper":
-        return SemiActiveDamper(self.gamma * factor, self.i_max)
+        return SemiActiveDamper(self.gamma * positive("factor", factor, "(dimensionless)"), self.i_max)
 
     def damping(self, current):
         """Added damping [N s/m] for a command current [A], clipped to ``[0, i_max]``."""
-        return self.gamma * np.clip(current, 0.0, self.i_max)
+        return self.gamma * np.clip(array("current", current, "A"), 0.0, self.i_max)
 
 
 @dataclass(frozen=True)
@@ -242,11 +260,12 @@ class MRDamper:
         object.__setattr__(self, "preyield", positive("preyield", self.preyield, "N s/m"))
 
     def scaled(self, factor: float) -> "MRDamper":
+        factor = positive("factor", factor, "(dimensionless)")
         return MRDamper(self.alpha * factor, self.i_max, self.yield_off * factor, self.preyield * factor)
 
     def yield_force(self, current):
         """Yield force ``F_y(I)`` [N] for a command current [A], clipped to ``[0, i_max]``."""
-        return self.yield_off + self.alpha * np.clip(current, 0.0, self.i_max)
+        return self.yield_off + self.alpha * np.clip(array("current", current, "A"), 0.0, self.i_max)
 
     def force(self, v, current=0.0):
         """MR force [N] at travel rate ``v`` [m/s] and command ``current`` [A] (without ``c0 v``)."""
@@ -278,22 +297,30 @@ def stiff_laws(corner, timestep: float) -> list:
         slopes.append(("Damper.friction / friction_speed", corner.damper.friction_slope))
     if isinstance(corner.semi_active, MRDamper):
         slopes.append(("MRDamper.preyield", corner.semi_active.preyield))
+    timestep = positive("timestep", timestep, "s")
     ratios = [(name, slope * timestep / corner.mu) for name, slope in slopes]
     return [(name, ratio) for name, ratio in ratios if ratio > STIFF_SLOPE]
+
+
+def _like(label: str, value: float, detail: str) -> None:
+    """Raise unless a ratio of like quantities lies in [1/RATIO_LIMIT, RATIO_LIMIT] (vv_mujoco.bounds)."""
+    if not 1.0 / RATIO_LIMIT <= value <= RATIO_LIMIT:
+        raise ParameterError(f"{label} must be in [{1 / RATIO_LIMIT:g}, {RATIO_LIMIT:g}] (dimensionless, "
+                             f"vv_mujoco.bounds.RATIO_LIMIT), got {value:.3g}: {detail}")
 
 
 def yield_force(v, slope: float, limit):
     """Bi-viscous Coulomb force ``-clip(slope v, -limit, limit)`` [N] at speed ``v`` [m/s] (slope [N s/m],
     limit [N])."""
-    limit = np.asarray(limit, dtype=float)
-    return -np.clip(slope * np.asarray(v, dtype=float), -limit, limit)
+    limit = array("limit", limit, "N", low=0.0)
+    return -np.clip(nonnegative("slope", slope, "N s/m") * array("v", v, "m/s"), -limit, limit)
 
 
 def damper_force(corner, v, current=0.0):
     """Total damper force [N] of a corner (:class:`~vv_mujoco.params.Corner` or ``QuarterCar``) at travel rate ``v``
     [m/s]: its damper law (or ``-cs v``) plus a semi-active damper at command ``current`` [A] (EH: ``-gamma I v``;
     MR: the yield force of :class:`MRDamper`)."""
-    v = np.asarray(v, dtype=float)
+    v = array("v", v, "m/s")
     force = corner.damper.force(v, corner.cs) if corner.damper is not None else -corner.cs * v
     semi = corner.semi_active
     if isinstance(semi, MRDamper):
@@ -311,12 +338,14 @@ def hysteresis_loop(corner, amplitude: float, frequency: float, *, current=0.0, 
     """
     amplitude, frequency = positive("amplitude", amplitude, "m"), positive("frequency", frequency, "Hz")
     omega = 2 * np.pi * frequency
-    phase = np.linspace(0.0, 2 * np.pi, points)
+    phase = np.linspace(0.0, 2 * np.pi, integer("points", points, 3, 10**7, "(samples)"))
     return amplitude * np.sin(phase), damper_force(corner, amplitude * omega * np.cos(phase), current)
 
 
 def loop_energy(x, force) -> float:
     """Energy dissipated over a closed loop [J], ``-closed integral of f dx`` (eq. 4.13: ``pi c omega A^2`` for a
     linear damper), by the trapezoidal rule."""
-    x, force = np.asarray(x, dtype=float), np.asarray(force, dtype=float)
+    x, force = array("x", x, "m", ndims=(1,)), array("force", force, "N", ndims=(1,))
+    if x.shape != force.shape:
+        raise ParameterError(f"force must have the shape of x {x.shape}, got {force.shape}")
     return float(-np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(x)))

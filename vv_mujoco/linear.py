@@ -19,7 +19,8 @@ import numpy as np
 import scipy.linalg
 
 from . import response
-from ._checks import ParameterError, one_of, positive
+from ._checks import ParameterError, array, one_of, positive
+from .bounds import MAX_DAMPED_SPREAD, MAX_FREQUENCY, MAX_STATIC_DEFLECTION, RATIO_LIMIT
 from .params import GRAVITY, Layout, element
 from .response import RoadSystem
 
@@ -107,17 +108,77 @@ class LinearModel:
     """
 
     def __init__(self, vehicle):
+        layout = getattr(vehicle, "layout", None)
+        if not callable(layout):
+            raise ParameterError(f"vehicle must be a vv_mujoco vehicle (OneEighthCar, QuarterCar, BicycleCar, HalfCar "
+                                 f"or FullCar), got {type(vehicle).__name__}")
         self.vehicle = vehicle
-        self.layout: Layout = vehicle.layout()
+        self.layout: Layout = layout()
         self._assemble()
-        self._check_stops()
+        self._check_spectrum()
+        self._check_statics()
 
-    def _check_stops(self) -> None:
-        """Bump stops must lie outside static equilibrium: a rebound limit within each spring's static compression."""
+    def _check_spectrum(self) -> None:
+        """The eigenvalue bounds of :mod:`vv_mujoco.bounds`: undamped natural frequencies positive, at most
+        MAX_FREQUENCY and within a spread of RATIO_LIMIT; damped eigenvalue magnitudes within MAX_DAMPED_SPREAD."""
+        with np.errstate(all="ignore"):
+            omega2 = scipy.linalg.eigvalsh(self.K, self.M)
+            lam = np.abs(np.linalg.eigvals(self._first_order()[0]))
+        if not (np.all(np.isfinite(omega2)) and omega2.min() > 0.0):
+            raise ParameterError(f"the stiffness matrix K of this {type(self.vehicle).__name__} is singular in float64 "
+                                 f"(natural frequencies^2 {omega2.min():.3g} to {omega2.max():.3g} rad^2/s^2); "
+                                 "see vv_mujoco.bounds for the ranges that keep it computable")
+        freqs = np.sqrt(omega2) / (2 * np.pi)
+        fields = ", ".join(f"{k} = {v:.6g}" for k, v in self._scalar_fields())
+        if freqs.max() > MAX_FREQUENCY:
+            raise ParameterError(f"the highest natural frequency must be <= {MAX_FREQUENCY:g} Hz (vv_mujoco.bounds."
+                                 f"MAX_FREQUENCY), got {freqs.max():.4g} Hz for {fields}")
+        spread = freqs.max() / freqs.min()
+        if spread > RATIO_LIMIT:
+            raise ParameterError(f"the natural frequencies must span at most a ratio of {RATIO_LIMIT:g} "
+                                 f"(dimensionless, vv_mujoco.bounds.RATIO_LIMIT), got {freqs.min():.4g} to "
+                                 f"{freqs.max():.4g} Hz (a ratio of {spread:.3g}) for {fields}")
+        if lam.min() <= 0.0 or lam.max() / lam.min() > MAX_DAMPED_SPREAD:
+            raise ParameterError(f"the damped eigenvalue magnitudes must span at most a ratio of "
+                                 f"{MAX_DAMPED_SPREAD:g} (dimensionless, vv_mujoco.bounds.MAX_DAMPED_SPREAD), got "
+                                 f"{lam.min():.4g} to {lam.max():.4g} rad/s for {fields}")
+
+    def _scalar_fields(self):
+        """``(name, value)`` of the vehicle's numeric fields, corners' included, for the messages."""
+        out = []
+        for name, value in vars(self.vehicle).items():
+            if isinstance(value, float):
+                out.append((name, value))
+            elif hasattr(value, "kt"):
+                out += [(f"{name}.{k}", v) for k, v in vars(value).items() if isinstance(v, float)]
+        return out
+
+    def _check_statics(self) -> None:
+        """Every tire presses on the road at rest, with at least 1/RATIO_LIMIT of the mean corner load; every static
+        deflection is at most MAX_STATIC_DEFLECTION; bump stops lie outside static equilibrium (the rebound limit
+        within the spring's static compression)."""
         loads = self.static_loads()
+        weight = self.layout.total_mass * GRAVITY
         for c in self.layout.corners:
+            where = f" of corner {c.name!r}" if c.name else ""
+            tire = loads[element("tire", c.name)]
+            if not tire >= weight / len(self.layout.corners) / RATIO_LIMIT:
+                raise ParameterError(f"the static tire load{where} must be >= {1 / RATIO_LIMIT:g} of the mean corner "
+                                     f"load {weight / len(self.layout.corners):.6g} N (a tire cannot pull: "
+                                     f"vv_mujoco.bounds), got {tire:.6g} N")
+            deflections = [("tire", tire / c.kt)]
+            if c.has_wheel:
+                deflections.append(("spring", loads[element("spring", c.name)] / c.ks))
+            for kind, value in deflections:
+                if not abs(value) <= MAX_STATIC_DEFLECTION:
+                    raise ParameterError(f"the static {kind} deflection{where} must be at most "
+                                         f"{MAX_STATIC_DEFLECTION:g} m (vv_mujoco.bounds.MAX_STATIC_DEFLECTION), got "
+                                         f"{value:.6g} m")
             if c.stops is not None:
-                c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
+                try:
+                    c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
+                except ParameterError as error:
+                    raise ParameterError(f"{c.name + ': ' if c.name else ''}{error}") from None
 
     # ----------------------------------------------------------------------------------------------- assembly
     def _assemble(self) -> None:

@@ -17,9 +17,12 @@ Sign convention (used everywhere in vv_mujoco)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
-from ._checks import ParameterError, nonnegative, positive
+from ._checks import ParameterError, in_range, nonnegative, positive
+from .bounds import (DAMPING_SPEED, LENGTH_RANGE, MASS_RANGE, MAX_DAMPING_RATIO, MAX_FREQUENCY, MAX_STATIC_DEFLECTION,
+                     RATIO_LIMIT)
 from .elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 
 __all__ = [
@@ -69,6 +72,105 @@ def _check_fields(obj, rules: dict) -> None:
     """Validate and normalize the dataclass fields of ``obj`` with ``rules = {name: (check, unit)}``."""
     for name, (check, unit) in rules.items():
         object.__setattr__(obj, name, check(name, getattr(obj, name), unit))
+
+
+# --- whole-vehicle bounds (the reasons are in vv_mujoco.bounds) ------------------------------------------------------
+
+_RATIO_RANGE = f"[{1 / RATIO_LIMIT:g}, {RATIO_LIMIT:g}]"
+
+
+def _mass(name: str, value, unit: str = "kg") -> float:
+    """A mass [kg]: a finite number > 0 within :data:`~vv_mujoco.bounds.MASS_RANGE`."""
+    x = positive(name, value, unit)
+    low, high = MASS_RANGE
+    if not low <= x <= high:
+        raise ParameterError(f"{name} must be a mass in [{low:g}, {high:g}] kg (1 g to 1000 t, "
+                             f"vv_mujoco.bounds.MASS_RANGE), got {x:.6g} kg")
+    return x
+
+
+def _length(name: str, value, unit: str = "m") -> float:
+    """A CG distance [m]: a finite number > 0 within :data:`~vv_mujoco.bounds.LENGTH_RANGE`."""
+    x = positive(name, value, unit)
+    low, high = LENGTH_RANGE
+    if not low <= x <= high:
+        raise ParameterError(f"{name} must be a distance in [{low:g}, {high:g}] m (vv_mujoco.bounds.LENGTH_RANGE), "
+                             f"got {x:.6g} m")
+    return x
+
+
+def _ratio(label: str, value: float, detail: str) -> None:
+    """Raise unless the like-quantity ratio ``value`` lies in [1/RATIO_LIMIT, RATIO_LIMIT]."""
+    if not 1.0 / RATIO_LIMIT <= value <= RATIO_LIMIT:
+        raise ParameterError(f"{label} must be in {_RATIO_RANGE} (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), "
+                             f"got {value:.3g}: {detail}")
+
+
+def _at_most(label: str, value: float, limit: float, detail: str) -> None:
+    """Raise unless the like-quantity ratio ``value`` is at most ``limit``."""
+    if not value <= limit:
+        raise ParameterError(f"{label} must be <= {limit:g} (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), "
+                             f"got {value:.3g}: {detail}")
+
+
+def _deflection(label: str, value: float, detail: str) -> None:
+    """Raise unless a static deflection [m] lies in (0, MAX_STATIC_DEFLECTION]."""
+    if not 0.0 < value <= MAX_STATIC_DEFLECTION:
+        lowest = math.sqrt(GRAVITY / MAX_STATIC_DEFLECTION) / (2 * math.pi)
+        raise ParameterError(f"{label} must be in (0, {MAX_STATIC_DEFLECTION:g}] m (vv_mujoco.bounds."
+                             f"MAX_STATIC_DEFLECTION: an element frequency of at least {lowest:.2f} Hz), "
+                             f"got {value:.3g} m: {detail}")
+
+
+def _damping_ratio(label: str, c: float, k: float, m: float, detail: str) -> None:
+    """Raise unless the damping ratio ``c / (2 sqrt(k m))`` is at most MAX_DAMPING_RATIO."""
+    zeta = c / (2.0 * math.sqrt(k * m))
+    if not zeta <= MAX_DAMPING_RATIO:
+        raise ParameterError(f"{label} must be <= {MAX_DAMPING_RATIO:g} (dimensionless, vv_mujoco.bounds."
+                             f"MAX_DAMPING_RATIO), got {zeta:.3g}: {detail}")
+
+
+def _check_corner_load(prefix: str, corner: "Corner", share: float, how: str) -> None:
+    """The bounds of one corner against the sprung mass ``share`` [kg] it carries at rest (``how`` says from which
+    fields): mass ratio, static deflections of the spring and the tire, damping ratios of every damping element,
+    and the cubic stiffnesses at the static sag."""
+    c, p = corner, prefix
+    carried = f"the sprung mass {how} = {share:.6g} kg the corner carries"
+    _ratio(f"{p}mu / {how}", c.mu / share, f"{p}mu = {c.mu:.6g} kg against {carried}")
+    sag = share * GRAVITY / c.ks
+    _deflection(f"the static spring deflection {how} g / {p}ks", sag,
+                f"{p}ks = {c.ks:.6g} N/m under {carried}")
+    _deflection(f"the static tire deflection ({how} + {p}mu) g / {p}kt", (share + c.mu) * GRAVITY / c.kt,
+                f"{p}kt = {c.kt:.6g} N/m under {share + c.mu:.6g} kg")
+    reduced = share * c.mu / (share + c.mu)
+    oscillator = f"of the suspension: spring {p}ks = {c.ks:.6g} N/m, body and wheel {reduced:.6g} kg reduced"
+    slopes = [(f"{p}cs", c.cs)]
+    if c.damper is not None:
+        d = c.damper
+        slopes.append((f"{p}damper's steepest slope (2 max(r, 1 - r) max(1, knee_ratio) {p}cs)",
+                       2.0 * max(d.rebound_share, 1.0 - d.rebound_share) * max(1.0, d.knee_ratio) * c.cs))
+        slopes.append((f"{p}damper.quadratic x {DAMPING_SPEED:g} m/s", d.quadratic * DAMPING_SPEED))
+        slopes.append((f"{p}damper's friction slope friction / friction_speed", d.friction_slope))
+    if isinstance(c.semi_active, MRDamper):
+        slopes.append((f"{p}semi_active.preyield", c.semi_active.preyield))
+    elif c.semi_active is not None:
+        slopes.append((f"{p}cs + semi_active.gamma i_max", c.cs + c.semi_active.gamma * c.semi_active.i_max))
+    for name, slope in slopes:
+        _damping_ratio(f"the damping ratio of {name}", slope, c.ks, reduced, f"{name} = {slope:.6g} N s/m, "
+                       f"{oscillator}")
+    cubics = [(f"{p}ks3", c.ks3)] + ([(f"{p}stops.k3", c.stops.k3)] if c.stops is not None else [])
+    for name, k3 in cubics:
+        _at_most(f"the cubic over the linear spring force at the static sag, {name} sag^2 / {p}ks",
+                 k3 * sag**2 / c.ks, RATIO_LIMIT, f"{name} = {k3:.6g} N/m^3, sag = {sag:.6g} m, "
+                 f"{p}ks = {c.ks:.6g} N/m")
+
+
+def _check_twin(vehicle) -> None:
+    """The whole-vehicle bounds that need the assembled twin: natural frequencies and their spread, the spread of
+    the damped eigenvalues, the exact static loads and the bump-stop limits (run by LinearModel itself)."""
+    from .linear import LinearModel  # the twin imports this module
+
+    LinearModel(vehicle)
 
 
 @dataclass(frozen=True)
@@ -200,7 +302,7 @@ class Corner:
     semi_active: SemiActiveDamper | MRDamper | None = None
 
     def __post_init__(self):
-        _check_fields(self, {"mu": (positive, "kg"), "ks": (positive, "N/m"), "cs": (nonnegative, "N s/m"),
+        _check_fields(self, {"mu": (_mass, "kg"), "ks": (positive, "N/m"), "cs": (nonnegative, "N s/m"),
                              "kt": (positive, "N/m"), "ct": (nonnegative, "N s/m"), "ks3": (nonnegative, "N/m^3")})
         for name, kinds in (("stops", (BumpStops,)), ("damper", (Damper,)),
                             ("semi_active", (SemiActiveDamper, MRDamper))):
@@ -210,6 +312,10 @@ class Corner:
                 raise ParameterError(f"{name} must be a {allowed} or None, got {type(value).__name__}")
         if self.stops is not None:
             self.stops.check(self.ks)  # the rebound limit against the static sag: LinearModel, which has the loads
+        _ratio("kt / ks", self.kt / self.ks, f"the tire stiffness kt = {self.kt:.6g} N/m against the spring "
+               f"ks = {self.ks:.6g} N/m")
+        _damping_ratio("the tire damping ratio ct / (2 sqrt(kt mu))", self.ct, self.kt, self.mu,
+                       f"ct = {self.ct:.6g} N s/m, kt = {self.kt:.6g} N/m, mu = {self.mu:.6g} kg")
 
     def scaled(self, factor: float) -> "Corner":
         """Return this corner with every mass, stiffness and damping multiplied by ``factor`` (> 0).
@@ -252,7 +358,12 @@ class OneEighthCar:
     c: float
 
     def __post_init__(self):
-        _check_fields(self, {"m": (positive, "kg"), "k": (positive, "N/m"), "c": (nonnegative, "N s/m")})
+        _check_fields(self, {"m": (_mass, "kg"), "k": (positive, "N/m"), "c": (nonnegative, "N s/m")})
+        _deflection("the static deflection m g / k", self.m * GRAVITY / self.k,
+                    f"k = {self.k:.6g} N/m under m = {self.m:.6g} kg")
+        _damping_ratio("the damping ratio c / (2 sqrt(k m))", self.c, self.k, self.m,
+                       f"c = {self.c:.6g} N s/m, k = {self.k:.6g} N/m, m = {self.m:.6g} kg")
+        _check_twin(self)
 
     def layout(self) -> Layout:
         """The generic layout of this vehicle."""
@@ -296,11 +407,12 @@ class QuarterCar:
     semi_active: SemiActiveDamper | MRDamper | None = None
 
     def __post_init__(self):
-        positive("ms", self.ms, "kg")
-        object.__setattr__(self, "ms", float(self.ms))
+        object.__setattr__(self, "ms", _mass("ms", self.ms))
         corner = Corner(**{f.name: getattr(self, f.name) for f in fields(Corner)})
         for f in fields(corner):
             object.__setattr__(self, f.name, getattr(corner, f.name))
+        _check_corner_load("", corner, self.ms, "ms")
+        _check_twin(self)
 
     @property
     def corner(self) -> Corner:
@@ -316,6 +428,26 @@ def _check_corners(obj, names) -> None:
     for name in names:
         if not isinstance(getattr(obj, name), Corner):
             raise ParameterError(f"{name} must be a vv_mujoco.Corner, got {type(getattr(obj, name)).__name__}")
+
+
+def _check_axles(obj, near: str, far: str, inertia: str) -> None:
+    """The distances ``near`` and ``far`` of the CG from two axles (or tracks) against each other, and the dynamic
+    index ``inertia / (m near far)`` (the squared radius of gyration over the product of the distances)."""
+    a, b, i = getattr(obj, near), getattr(obj, far), getattr(obj, inertia)
+    _ratio(f"{near} / {far}", a / b, f"{near} = {a:.6g} m, {far} = {b:.6g} m")
+    _ratio(f"the dynamic index {inertia} / (m {near} {far})", i / (obj.m * a * b),
+           f"{inertia} = {i:.6g} kg m^2, m = {obj.m:.6g} kg, {near} = {a:.6g} m, {far} = {b:.6g} m")
+
+
+def _check_bar(obj, name: str, left: "Corner", right: "Corner", track: float, corners: str) -> None:
+    """An anti-roll bar's stiffness on the travel difference, ``k_roll / track^2`` [N/m], against the softer of the
+    two springs it couples."""
+    k_roll = getattr(obj, name)
+    if k_roll > 0.0:
+        spring = min(left.ks, right.ks)
+        _at_most(f"{name} / (track^2 min(ks)) (the bar against the springs it couples)", k_roll / track**2 / spring,
+                 RATIO_LIMIT, f"{name} = {k_roll:.6g} N m/rad, track = {track:.6g} m, the softer spring of "
+                 f"{corners} {spring:.6g} N/m")
 
 
 @dataclass(frozen=True)
@@ -346,9 +478,14 @@ class BicycleCar:
     rear: Corner
 
     def __post_init__(self):
-        _check_fields(self, {"m": (positive, "kg"), "Iy": (positive, "kg m^2"), "a1": (positive, "m"),
-                             "a2": (positive, "m")})
+        _check_fields(self, {"m": (_mass, "kg"), "Iy": (positive, "kg m^2"), "a1": (_length, "m"),
+                             "a2": (_length, "m")})
         _check_corners(self, ("front", "rear"))
+        _check_axles(self, "a1", "a2", "Iy")
+        length = self.a1 + self.a2
+        _check_corner_load("front.", self.front, self.m * self.a2 / length, "m a2 / (a1 + a2)")
+        _check_corner_load("rear.", self.rear, self.m * self.a1 / length, "m a1 / (a1 + a2)")
+        _check_twin(self)
 
     def layout(self) -> Layout:
         """The generic layout of this vehicle."""
@@ -388,9 +525,15 @@ class HalfCar:
     k_roll: float = 0.0
 
     def __post_init__(self):
-        _check_fields(self, {"m": (positive, "kg"), "Ix": (positive, "kg m^2"), "b1": (positive, "m"),
-                             "b2": (positive, "m"), "k_roll": (nonnegative, "N m/rad")})
+        _check_fields(self, {"m": (_mass, "kg"), "Ix": (positive, "kg m^2"), "b1": (_length, "m"),
+                             "b2": (_length, "m"), "k_roll": (nonnegative, "N m/rad")})
         _check_corners(self, ("left", "right"))
+        _check_axles(self, "b1", "b2", "Ix")
+        track = self.b1 + self.b2
+        _check_corner_load("left.", self.left, self.m * self.b2 / track, "m b2 / (b1 + b2)")
+        _check_corner_load("right.", self.right, self.m * self.b1 / track, "m b1 / (b1 + b2)")
+        _check_bar(self, "k_roll", self.left, self.right, track, "left and right")
+        _check_twin(self)
 
     def layout(self) -> Layout:
         """The generic layout of this vehicle."""
@@ -438,11 +581,21 @@ class FullCar:
     k_roll_rear: float = 0.0
 
     def __post_init__(self):
-        _check_fields(self, {"m": (positive, "kg"), "Ix": (positive, "kg m^2"), "Iy": (positive, "kg m^2"),
-                             "a1": (positive, "m"), "a2": (positive, "m"), "b1": (positive, "m"),
-                             "b2": (positive, "m"), "k_roll_front": (nonnegative, "N m/rad"),
+        _check_fields(self, {"m": (_mass, "kg"), "Ix": (positive, "kg m^2"), "Iy": (positive, "kg m^2"),
+                             "a1": (_length, "m"), "a2": (_length, "m"), "b1": (_length, "m"),
+                             "b2": (_length, "m"), "k_roll_front": (nonnegative, "N m/rad"),
                              "k_roll_rear": (nonnegative, "N m/rad")})
         _check_corners(self, ("front_left", "front_right", "rear_left", "rear_right"))
+        _check_axles(self, "a1", "a2", "Iy")
+        _check_axles(self, "b1", "b2", "Ix")
+        length, track = self.a1 + self.a2, self.b1 + self.b2
+        for name, axle, side in (("front_left", "a2", "b2"), ("front_right", "a2", "b1"), ("rear_left", "a1", "b2"),
+                                 ("rear_right", "a1", "b1")):
+            share = self.m * getattr(self, axle) / length * getattr(self, side) / track
+            _check_corner_load(f"{name}.", getattr(self, name), share, f"m {axle} {side} / ((a1 + a2)(b1 + b2))")
+        _check_bar(self, "k_roll_front", self.front_left, self.front_right, track, "front_left and front_right")
+        _check_bar(self, "k_roll_rear", self.rear_left, self.rear_right, track, "rear_left and rear_right")
+        _check_twin(self)
 
     def layout(self) -> Layout:
         """The generic layout of this vehicle."""
