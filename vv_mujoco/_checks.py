@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["ParameterError", "number", "finite", "positive", "nonnegative", "in_range", "one_of", "integer",
+__all__ = ["ParameterError", "number", "is_number", "finite", "positive", "nonnegative", "in_range", "one_of", "integer",
            "array", "writable_path", "shown"]
 
 
@@ -82,6 +82,14 @@ def number(name: str, value, unit: str = "", rule: str = "", *, allow_inf: bool 
     if math.isnan(x) or (math.isinf(x) and not allow_inf):
         raise ParameterError(f"{_rule_text(name, rule, unit, allow_inf=allow_inf)}, got {shown(value)}")
     return x
+
+
+def is_number(value) -> bool:
+    """Whether ``value`` is of a type the scalar rule accepts (an int, a float, a numpy integer or floating scalar,
+    or a 0-d array of one; not a bool), whatever its value."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        return True
+    return isinstance(value, _REAL) and not isinstance(value, (bool, np.bool_))
 
 
 def _out_of_range(name: str, value, unit: str, rule: str, *, allow_inf: bool = False) -> ParameterError:

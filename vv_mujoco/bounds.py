@@ -48,6 +48,12 @@ scale, each with its reason:
   rounding error; a bump stop's limits lie outside the static equilibrium, within ``MAX_STATIC_DEFLECTION``, and the
   rebound limit within the spring's static compression.
 
+Road spectra (:class:`~vv_mujoco.roads.RoadPSD`) have bounds of the same kind: :data:`MAX_ROAD_PSD` (1 m^3, four
+times the mean of ISO 8608's roughest class H, 0.26 m^3), :data:`MAX_WAVINESS` (10; ISO 8608 fits w = 2 and measured
+roads 1.5-3.5, while ``(n / n0)^-w`` over the 1e12 span of :data:`SPATIAL_FREQUENCY_RANGE` must stay far inside
+float64) and :data:`SPATIAL_FREQUENCY_RANGE` (1e-6 to 1e6 cycle/m: wavelengths of 1 micrometre to 1000 km, for
+``n0``, ``n_min`` and ``n_max``).
+
 Where a check cannot name one field (a spread of frequencies comes from several), its message names the fields that
 set the two frequencies. The checks run in the vehicles' ``__post_init__`` (:mod:`vv_mujoco.params`) and again in
 :class:`~vv_mujoco.linear.LinearModel`, which the whole-vehicle checks use.
@@ -56,7 +62,7 @@ set the two frequencies. The checks run in the vehicles' ``__post_init__`` (:mod
 from __future__ import annotations
 
 __all__ = ["RATIO_LIMIT", "MAX_DAMPED_SPREAD", "MAX_DAMPING_RATIO", "MAX_STATIC_DEFLECTION", "MAX_FREQUENCY",
-           "MASS_RANGE", "LENGTH_RANGE", "DAMPING_SPEED"]
+           "MASS_RANGE", "LENGTH_RANGE", "DAMPING_SPEED", "MAX_ROAD_PSD", "MAX_WAVINESS", "SPATIAL_FREQUENCY_RANGE"]
 
 RATIO_LIMIT = 1e4
 """Largest ratio of two like quantities of one vehicle (either way), and of its highest to its lowest undamped natural
@@ -85,3 +91,12 @@ LENGTH_RANGE = (1e-3, 1e3)
 DAMPING_SPEED = 1.0
 """Travel rate [m/s] at which a quadratic damper coefficient ``b`` [N s^2/m^2] is compared as the damping ``b v``
 [N s/m] (suspension travel rates on roads are up to about 1 m/s)."""
+
+MAX_ROAD_PSD = 1.0
+"""Largest ``Gd(n0)`` of a road displacement PSD [m^3] (ISO 8608 class H has a mean of 0.26 m^3)."""
+
+MAX_WAVINESS = 10.0
+"""Largest waviness exponent ``w`` of a road displacement PSD [-] (ISO 8608: 2)."""
+
+SPATIAL_FREQUENCY_RANGE = (1e-6, 1e6)
+"""Smallest and largest reference frequency and band limit of a road displacement PSD [cycle/m]."""

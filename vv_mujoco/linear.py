@@ -19,14 +19,20 @@ import numpy as np
 import scipy.linalg
 
 from . import response
-from ._checks import ParameterError, array, one_of, positive
+from ._checks import ParameterError, array, one_of, positive, shown
 from .bounds import MAX_DAMPED_SPREAD, MAX_FREQUENCY, MAX_STATIC_DEFLECTION, RATIO_LIMIT
 from .params import GRAVITY, Layout, element
 from .response import RoadSystem
+from .roads import Profile
 
 __all__ = ["LinearModel", "Mode", "StateSpace"]
 
 _BODY_MODE_NAMES = {"heave": "body bounce", "pitch": "body pitch", "roll": "body roll"}
+
+
+def _frequencies(freqs_hz) -> np.ndarray:
+    """Frequencies [Hz] of a frequency response: a number or a 1-D array of finite numbers >= 0, as a 1-D array."""
+    return np.atleast_1d(array("freqs_hz", freqs_hz, "Hz", ndims=(0, 1), low=0.0))
 
 
 @dataclass(frozen=True)
@@ -280,6 +286,16 @@ class LinearModel:
             (nt, ncorner) road heights [m] and rates [m/s] under the corners.
         """
         o = self._outputs[self._check_output(name)]
+        nq, nc = self.M.shape[0], len(self.layout.corners)
+        records = []
+        for field, value, unit, width in (("q", q, "m", nq), ("qd", qd, "m/s", nq), ("qdd", qdd, "m/s^2", nq),
+                                          ("road", road, "m", nc), ("road_rate", road_rate, "m/s", nc)):
+            x = array(field, value, unit, ndims=(2,))
+            if x.shape[1] != width or (records and x.shape[0] != records[0].shape[0]):
+                rows = records[0].shape[0] if records else "nt"
+                raise ParameterError(f"{field} must have shape ({rows}, {width}), got {x.shape}")
+            records.append(x)
+        q, qd, qdd, road, road_rate = records
         return q @ o.cq + qd @ o.cv + qdd @ o.ca + road @ o.dr + road_rate @ o.dv
 
     # ---------------------------------------------------------------------------------------- state space
@@ -332,7 +348,7 @@ class LinearModel:
         outputs : sequence of str, optional
             Output names (default all :attr:`outputs`).
         """
-        names = self.outputs if outputs is None else tuple(map(self._check_output, outputs))
+        names = self.outputs if outputs is None else self._check_outputs(outputs)
         A, Minv = self._first_order()
         nq, nc = self.M.shape[0], len(self.layout.corners)
         G = self.static_shape()
@@ -419,9 +435,15 @@ class LinearModel:
     # ------------------------------------------------------------------------------------ frequency response
     def _road_frf(self, freqs_hz) -> np.ndarray:
         """Coordinate responses per unit road height at each corner, shape (nf, nq, ncorner) [m/m, rad/m]."""
-        w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)[:, None, None]
+        f = np.asarray(freqs_hz, dtype=float)
+        w = 2 * np.pi * f[:, None, None]
         Z = self.K[None] - w**2 * self.M[None] + 1j * w * self.C[None]
-        return np.linalg.solve(Z, self.Kr[None] + 1j * w * self.Cr[None])
+        try:
+            return np.linalg.solve(Z, self.Kr[None] + 1j * w * self.Cr[None])
+        except np.linalg.LinAlgError:
+            raise ParameterError("freqs_hz hits an undamped natural frequency of the model exactly "
+                                 f"({', '.join(f'{x:.6g}' for x in self.natural_frequencies())} Hz), where the response "
+                                 "is unbounded; move the frequency or add damping") from None
 
     def _output_frf(self, freqs_hz, name, Q=None) -> np.ndarray:
         """Output ``name`` per unit road height at each corner, shape (nf, ncorner); ``Q`` from :meth:`_road_frf`."""
@@ -463,6 +485,7 @@ class LinearModel:
         numpy.ndarray
             Complex response, shape ``(len(freqs_hz),)``.
         """
+        freqs_hz = _frequencies(freqs_hz)
         H = self._output_frf(freqs_hz, self._check_output(output))
         names = self.layout.corner_names
         if corner is not None:
@@ -488,6 +511,7 @@ class LinearModel:
         if corner is None and len(names) > 1:
             raise ParameterError(f"corner must be one of {list(names)} for a model with several corners")
         corner = names[0] if corner is None else one_of("corner", corner, names)
+        freqs_hz = array("freqs_hz", freqs_hz, "Hz", ndims=(0, 1), low=0.0, strict=True, nonempty=True)
         H = self.frf(freqs_hz, element("tire_force", corner), corner=corner)
         return self.static_loads()[element("tire", corner)] / np.abs(H)
 
@@ -505,9 +529,16 @@ class LinearModel:
         return sign[None] * np.exp(-1j * w * tau[None])
 
     def _check_output(self, output):
-        if output not in self._outputs:
-            raise ParameterError(f"output must be one of {list(self._outputs)}, got {output!r}")
+        if not isinstance(output, str) or output not in self._outputs:
+            raise ParameterError(f"output must be one of {list(self._outputs)}, got {shown(output)}")
         return output
+
+    def _check_outputs(self, outputs) -> tuple[str, ...]:
+        """A sequence of output names (not one name: a str would be read letter by letter)."""
+        if isinstance(outputs, str) or not hasattr(outputs, "__iter__"):
+            raise ParameterError(f"outputs must be a sequence of output names (e.g. ['body_accel']), got "
+                                 f"{shown(outputs)}")
+        return tuple(map(self._check_output, outputs))
 
     # ------------------------------------------------------------------------------------------ random roads
     def default_rms_outputs(self) -> tuple[str, ...]:
@@ -547,7 +578,7 @@ class LinearModel:
             When an output's variance is unbounded for this road (e.g. 1/8-car acceleration with no ``n_max``).
         """
         speed = positive("speed", speed, "m/s")
-        system = self.road_system(self.default_rms_outputs() if outputs is None else outputs)
+        system = self.road_system(self.default_rms_outputs() if outputs is None else self._check_outputs(outputs))
         mean_squares = response.mean_squares(system, road, self.layout, speed, tracks=tracks, method=method)
         return {name: float(np.sqrt(value)) for name, value in mean_squares.items()}
 
@@ -561,6 +592,8 @@ class LinearModel:
         the scatter that separates one realization from the ensemble of :meth:`rms`.
         """
         speed = positive("speed", speed, "m/s")
+        if not isinstance(profile, Profile):
+            raise ParameterError(f"profile must be a vv_mujoco.Profile, got {shown(profile)}")
         x = np.asarray(profile.x, dtype=float)
         step = np.diff(x)
         tracks = [np.asarray(z, dtype=float) for z in (profile.z, profile.z_right) if z is not None]
@@ -576,7 +609,7 @@ class LinearModel:
         track = np.minimum(self._track_of(), len(tracks) - 1)
         tau = self.delays(speed)
         R = Z[track].T * np.exp(-2j * np.pi * freqs[:, None] * tau[None, :])  # (nk, ncorner)
-        outputs = self.default_rms_outputs() if outputs is None else tuple(map(self._check_output, outputs))
+        outputs = self.default_rms_outputs() if outputs is None else self._check_outputs(outputs)
         Q = self._road_frf(freqs)
         return {name: float(np.sqrt(0.5 * np.sum(np.abs(np.sum(self._output_frf(freqs, name, Q) * R, axis=1)) ** 2)))
                 for name in outputs}

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ._checks import ParameterError, array, positive, shown
 from .roads.input import RoadInput, Speed
 from .elements import damper_force
 from .linear import LinearModel
@@ -78,6 +79,15 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
     rtol, atol, max_step : float
         ``solve_ivp`` (DOP853) tolerances and maximum step [s].
     """
+    t_eval = array("t_eval", t_eval, "s", ndims=(1,), low=0.0, nonempty=True)
+    if np.any(np.diff(t_eval) <= 0.0):
+        i = int(np.flatnonzero(np.diff(t_eval) <= 0.0)[0])
+        raise ParameterError(f"t_eval must be strictly increasing [s], got t_eval[{i + 1}] = {t_eval[i + 1]!r} after "
+                             f"t_eval[{i}] = {t_eval[i]!r}")
+    rtol, atol = positive("rtol", rtol, "(relative)"), positive("atol", atol, "(absolute, in the state's units)")
+    max_step = positive("max_step", max_step, "s")
+    if command is not None and not callable(command):
+        raise ParameterError(f"command must be None or a callable command(t) -> currents [A], got {shown(command)}")
     speed = Speed(speed)
     lm = LinearModel(vehicle)
     road = RoadInput(road)
@@ -102,7 +112,6 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
     def rhs(t, y, contact):
         return np.concatenate([y[nq:], accel(t, y, np.where(contact, tire_argument(t, y), 0.0))])
 
-    t_eval = np.asarray(t_eval, dtype=float)
     y = np.concatenate([lm.static_state(), np.zeros(nq)])
     t0 = 0.0
     contact = tire_argument(0.0, y) > 0

@@ -29,22 +29,30 @@ white noise driving a linear suspension model).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.integrate
 import scipy.linalg
 
-from ._checks import ParameterError, one_of
-from .roads import track_ratio
+from ._checks import ParameterError, one_of, shown
+from .roads import RoadPSD, track_ratio
 
-__all__ = ["RoadSystem", "delays", "input_cross_spectrum", "lyapunov_valid", "mean_squares", "METHODS"]
+__all__ = ["RoadSystem", "delays", "input_cross_spectrum", "lyapunov_valid", "mean_squares", "METHODS", "ZETA_FLOOR"]
 
 METHODS = ("auto", "spectral", "lyapunov")
 """The evaluators of :func:`mean_squares`: ``"auto"`` is Lyapunov when :func:`lyapunov_valid`, else spectral."""
 
 _POINTS = 24001  # log-spaced frequencies of the spectral integral
 _DECADES = 1e4  # an unbounded band reaches this factor below the slowest and above the fastest mode
+ZETA_FLOOR = 1e-9
+"""Smallest modal damping ratio of a system whose mean squares :func:`mean_squares` evaluates [-]. A resonance of
+damping ratio zeta has a mean square of order ``1 / zeta`` that float64 carries with a relative rounding error of
+about ``eps / zeta`` (2e-7 at this floor, ``eps = 2.2e-16``); below it, and for an undamped mode, the variance is
+reported as unbounded instead of returned."""
+_LOCAL_STEP = 0.05  # step of the asinh-spaced grid around a lightly damped resonance: 0.05 of its half-width there
+_LOCAL_REACH = 20.0  # the local grid reaches this many base-grid steps to either side of the resonance
 
 
 @dataclass(frozen=True)
@@ -130,8 +138,8 @@ def input_cross_spectrum(road, layout, speed: float, tracks, freqs_hz) -> np.nda
     tau = delays(layout, speed)
     lag = (tau[:, None] - tau[None, :])[None]
     phase = np.exp(-2j * np.pi * f[:, None, None] * lag)
-    step = np.log(f[1] / f[0]) if f.size > 1 else 0.0
-    resolved = 2 * np.pi * f[:, None, None] * np.abs(lag) * step < 0.5
+    step = np.gradient(np.log(f)) if f.size > 1 else np.zeros_like(f)
+    resolved = 2 * np.pi * (f * step)[:, None, None] * np.abs(lag) < 0.5
     return (road.psd(n) / speed)[:, None, None] * coherence * phase * resolved
 
 
@@ -166,12 +174,64 @@ def mean_squares(system: RoadSystem, road, layout, speed: float, *, tracks="iden
         a direct feed of the white road rate, or a low-frequency drift, on a road without band limits).
     """
     method = one_of("method", method, set(METHODS))
+    if not isinstance(road, RoadPSD):
+        raise ParameterError(f"road must be a vv_mujoco.RoadPSD (e.g. RoadPSD.iso8608('C')), got {shown(road)}")
+    _check_damped(system)
     valid = lyapunov_valid(road, layout, speed, tracks)
     if method == "lyapunov" and not valid:
         raise ParameterError("method 'lyapunov' needs w = 2, no band limit and one undelayed road input")
     if method == "lyapunov" or (method == "auto" and valid):
-        return _lyapunov(system, road, speed)
-    return _spectral(system, road, layout, speed, tracks)
+        result = _lyapunov(system, road, speed)
+    else:
+        result = _spectral(system, road, layout, speed, tracks)
+    for name, value in result.items():
+        if not (math.isfinite(value) and value >= -1e-12 * max(abs(v) for v in result.values())):
+            raise ParameterError(f"the mean square of {name} came out as {value!r}: not a finite variance in float64 "
+                                 "for this system and road (see vv_mujoco.bounds)")
+        result[name] = max(value, 0.0)
+    return result
+
+
+def _modes(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Natural frequencies [Hz] and damping ratios [-] of the eigenvalues of ``A`` (one per complex pair)."""
+    lam = np.linalg.eigvals(A)
+    lam = lam[lam.imag >= 0.0]
+    mag = np.abs(lam)
+    return mag / (2 * np.pi), np.where(mag > 0.0, -lam.real / np.where(mag > 0.0, mag, 1.0), 0.0)
+
+
+def _check_damped(system: RoadSystem) -> None:
+    """Raise unless every mode of the system decays with a damping ratio of at least :data:`ZETA_FLOOR`."""
+    freqs, zeta = _modes(system.A)
+    weak = np.flatnonzero(~(zeta >= ZETA_FLOOR))
+    if weak.size:
+        k = weak[np.argmin(zeta[weak])]
+        raise ParameterError(f"the variance of {', '.join(system.outputs)} is unbounded: the system has a mode at "
+                             f"{freqs[k]:.6g} Hz with damping ratio {zeta[k]:.3g}, below {ZETA_FLOOR:g} (response."
+                             "ZETA_FLOOR; undamped or unstable, or too lightly damped for float64); add damping")
+
+
+def _grid(lo: float, hi: float, A: np.ndarray) -> np.ndarray:
+    """Frequencies [Hz] of the spectral integral: :data:`_POINTS` log-spaced from ``lo`` to ``hi``, plus, around
+    every resonance narrower than the log step allows, an asinh-spaced grid ``f_k exp(zeta_k sinh(t))`` whose step is
+    a twentieth of the resonance's half-width at its peak and grows to the log step at its ends."""
+    base = np.geomspace(lo, hi, _POINTS)
+    step = np.log(hi / lo) / (_POINTS - 1)
+    freqs, zeta = _modes(A)
+    log_f = np.log(base)
+    keep = np.ones(base.size, bool)
+    local = []
+    for fk, zk in zip(freqs, zeta):
+        if not (zk < 50.0 * step and lo < fk < hi):
+            continue
+        reach = _LOCAL_REACH * step
+        t = np.arange(-np.arcsinh(reach / zk), np.arcsinh(reach / zk) + _LOCAL_STEP / 2, _LOCAL_STEP)
+        u = np.log(fk) + zk * np.sinh(t)
+        local.append(u[(u > log_f[0]) & (u < log_f[-1])])
+        keep &= np.abs(log_f - np.log(fk)) > zk * np.sinh(t[-1])
+    if not local:
+        return base
+    return np.exp(np.unique(np.concatenate([log_f[keep]] + local)))
 
 
 def _unbounded(name: str) -> ParameterError:
@@ -198,7 +258,7 @@ def _spectral(system: RoadSystem, road, layout, speed: float, tracks) -> dict:
     modal = system.modal_frequencies()
     lo = road.n_min * speed if road.n_min is not None else modal.min() / _DECADES
     hi = road.n_max * speed if road.n_max is not None else modal.max() * _DECADES
-    f = np.geomspace(lo, hi, _POINTS)
+    f = _grid(lo, hi, system.A)
     S = input_cross_spectrum(road, layout, speed, tracks, f)
     H = system.frequency_response(f)
     density = np.einsum("fyj,fjk,fyk->fy", H, S, H.conj()).real * f[:, None]  # integrand in d(ln f)

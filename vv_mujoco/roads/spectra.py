@@ -21,7 +21,8 @@ from types import MappingProxyType
 import numpy as np
 import scipy.special
 
-from .._checks import ParameterError, array, in_range, one_of, positive
+from .._checks import ParameterError, array, in_range, is_number, one_of, positive, shown
+from ..bounds import MAX_ROAD_PSD, MAX_WAVINESS, SPATIAL_FREQUENCY_RANGE
 from ._common import assign, scalar_like
 from .profiles import Profile
 
@@ -45,6 +46,24 @@ ISO8608_N0: float = 0.1
 
 _TRACK_CHOICES = ("identical", "independent")
 _RHO = "(cross-spectral ratio rho, dimensionless)"
+
+
+def _bounded(name: str, value, unit: str, high: float) -> float:
+    """A finite number in (0, high] (the bounds of vv_mujoco.bounds)."""
+    x = positive(name, value, unit)
+    if x > high:
+        raise ParameterError(f"{name} must be a finite number in (0, {high:g}] {unit} (vv_mujoco.bounds), got {x:.6g}")
+    return x
+
+
+def _spatial(name: str, value) -> float:
+    """A spatial frequency [cycle/m] within vv_mujoco.bounds.SPATIAL_FREQUENCY_RANGE."""
+    x = positive(name, value, "cycle/m")
+    low, high = SPATIAL_FREQUENCY_RANGE
+    if not low <= x <= high:
+        raise ParameterError(f"{name} must be a spatial frequency in [{low:g}, {high:g}] cycle/m (vv_mujoco.bounds."
+                             f"SPATIAL_FREQUENCY_RANGE), got {x:.6g}")
+    return x
 
 
 def _rng(seed) -> np.random.Generator:
@@ -152,14 +171,14 @@ class RoadPSD:
     def __post_init__(self):
         assign(
             self,
-            gd_n0=positive("gd_n0", self.gd_n0, "m^3"),
-            w=positive("w", self.w, "(dimensionless)"),
-            n0=positive("n0", self.n0, "cycle/m"),
+            gd_n0=_bounded("gd_n0", self.gd_n0, "m^3", MAX_ROAD_PSD),
+            w=_bounded("w", self.w, "(dimensionless)", MAX_WAVINESS),
+            n0=_spatial("n0", self.n0),
         )
         if self.n_min is not None:
-            assign(self, n_min=positive("n_min", self.n_min, "cycle/m"))
+            assign(self, n_min=_spatial("n_min", self.n_min))
         if self.n_max is not None:
-            assign(self, n_max=positive("n_max", self.n_max, "cycle/m"))
+            assign(self, n_max=_spatial("n_max", self.n_max))
         if self.n_min is not None and self.n_max is not None and self.n_max <= self.n_min:
             raise ParameterError(f"n_max must be > n_min = {self.n_min} cycle/m, got {self.n_max!r}")
 
@@ -312,8 +331,8 @@ class RoadPSD:
 
     def _band_amplitudes(self, n, length, dx, n_min, n_max) -> np.ndarray:
         """Return the harmonic amplitudes sqrt(2 Gd(n_i) dn) [m], zero outside the synthesis band."""
-        low = positive("n_min", n_min, "cycle/m") if n_min is not None else self.n_min
-        high = positive("n_max", n_max, "cycle/m") if n_max is not None else self.n_max
+        low = _spatial("n_min", n_min) if n_min is not None else self.n_min
+        high = _spatial("n_max", n_max) if n_max is not None else self.n_max
         low = 1.0 / length if low is None else low
         high = 0.5 / dx if high is None else high
         if high <= low:
@@ -348,7 +367,7 @@ def track_ratio(tracks, n) -> np.ndarray | None:
     """
     if tracks is None:
         return None
-    n = np.asarray(n, dtype=float)
+    n = array("n", n, "cycle/m")
     if isinstance(tracks, str):
         return np.full_like(n, 1.0 if one_of("tracks", tracks, _TRACK_CHOICES) == "identical" else 0.0)
     if callable(tracks):
@@ -360,9 +379,10 @@ def track_ratio(tracks, n) -> np.ndarray | None:
         if bad.size:
             in_range(f"tracks(n) at n = {n[bad[0]]} cycle/m", float(rho[bad[0]]), 0.0, 1.0, _RHO)
         return rho
-    if isinstance(tracks, bool) or not isinstance(tracks, (int, float, np.integer, np.floating)):
+    if not is_number(tracks):
         raise ParameterError(
-            f"tracks must be None, 'identical', 'independent', a number in [0, 1] or a callable rho(n), got {tracks!r}"
+            f"tracks must be None, 'identical', 'independent', a number in [0, 1] or a callable rho(n), "
+            f"got {shown(tracks)}"
         )
     return np.full_like(n, in_range("tracks", tracks, 0.0, 1.0, _RHO))
 
