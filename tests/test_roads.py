@@ -444,8 +444,8 @@ def test_load_profile_resamples_only_when_dx_is_given(tmp_path):
 @pytest.mark.parametrize(
     ("text", "match"),
     [
-        ("0,0\n1,nan\n2,0\n", r"road\.csv: z\[1\] must be a finite number"),
-        ("0,0\n1,0\n1,0\n", r"x\[2\] - x\[1\].*strictly increasing"),
+        ("0,0\n1,nan\n2,0\n", r"road\.csv, line 2: height \(z\[1\]\) must be a finite number"),
+        ("0,0\n1,0\n1,0\n", r"road\.csv, line 3: distance \(x\[2\]\) must be greater than 1\.0 m on line 2"),
         ("d,h\n0,0\n", "at least 2 points"),
         ("0,0,0\n1,0\n", "line 2: expected 3 columns"),
         ("0,0\nbad,row\n", "line 2: expected numbers"),
