@@ -52,7 +52,10 @@ Road spectra (:class:`~vv_mujoco.roads.RoadPSD`) have bounds of the same kind: :
 times the mean of ISO 8608's roughest class H, 0.26 m^3), :data:`MAX_WAVINESS` (10; ISO 8608 fits w = 2 and measured
 roads 1.5-3.5, while ``(n / n0)^-w`` over the 1e12 span of :data:`SPATIAL_FREQUENCY_RANGE` must stay far inside
 float64) and :data:`SPATIAL_FREQUENCY_RANGE` (1e-6 to 1e6 cycle/m: wavelengths of 1 micrometre to 1000 km, for
-``n0``, ``n_min`` and ``n_max``).
+``n0``, ``n_min`` and ``n_max``, and the sweep of :class:`~vv_mujoco.roads.SweptSine`). Road events
+(:mod:`vv_mujoco.roads.events`) have heights of at most :data:`MAX_ROAD_HEIGHT` (10 m; curbs are 0.15 m, humps
+0.1 m), lengths within :data:`ROAD_LENGTH_RANGE` (0.1 mm to 100 km) and grades within :data:`MAX_GRADE` (10, a
+slope of 84 degrees), so that every height and slope they return is finite.
 
 Where a check cannot name one field (a spread of frequencies comes from several), its message names the fields that
 set the two frequencies. The checks run in the vehicles' ``__post_init__`` (:mod:`vv_mujoco.params`) and again in
@@ -62,7 +65,8 @@ set the two frequencies. The checks run in the vehicles' ``__post_init__`` (:mod
 from __future__ import annotations
 
 __all__ = ["RATIO_LIMIT", "MAX_DAMPED_SPREAD", "MAX_DAMPING_RATIO", "MAX_STATIC_DEFLECTION", "MAX_FREQUENCY",
-           "MASS_RANGE", "LENGTH_RANGE", "DAMPING_SPEED", "MAX_ROAD_PSD", "MAX_WAVINESS", "SPATIAL_FREQUENCY_RANGE"]
+           "MASS_RANGE", "LENGTH_RANGE", "DAMPING_SPEED", "MAX_ROAD_PSD", "MAX_WAVINESS", "SPATIAL_FREQUENCY_RANGE", "MAX_ROAD_HEIGHT", "ROAD_LENGTH_RANGE",
+           "MAX_GRADE"]
 
 RATIO_LIMIT = 1e4
 """Largest ratio of two like quantities of one vehicle (either way), and of its highest to its lowest undamped natural
@@ -100,3 +104,12 @@ MAX_WAVINESS = 10.0
 
 SPATIAL_FREQUENCY_RANGE = (1e-6, 1e6)
 """Smallest and largest reference frequency and band limit of a road displacement PSD [cycle/m]."""
+
+MAX_ROAD_HEIGHT = 10.0
+"""Largest height, depth or amplitude of a road event [m]."""
+
+ROAD_LENGTH_RANGE = (1e-4, 1e5)
+"""Smallest and largest length, ramp length or wavelength of a road event [m]."""
+
+MAX_GRADE = 10.0
+"""Largest magnitude of a :class:`~vv_mujoco.roads.Ramp` grade [m/m]."""

@@ -149,15 +149,22 @@ class LinearModel:
                                  f"{MAX_DAMPED_SPREAD:g} (dimensionless, vv_mujoco.bounds.MAX_DAMPED_SPREAD), got "
                                  f"{lam.min():.4g} to {lam.max():.4g} rad/s for {fields}")
 
-    def _scalar_fields(self):
-        """``(name, value)`` of the vehicle's numeric fields, corners' included, for the messages."""
+    def _scalar_fields(self, corner: str | None = None):
+        """``(name, value)`` of the vehicle's numeric fields for the messages: the top-level ones, and those of every
+        corner (or of the corner whose field is ``corner``), as ``front_left.kt``."""
         out = []
         for name, value in vars(self.vehicle).items():
             if isinstance(value, float):
                 out.append((name, value))
-            elif hasattr(value, "kt"):
+            elif hasattr(value, "kt") and corner in (None, name):
                 out += [(f"{name}.{k}", v) for k, v in vars(value).items() if isinstance(v, float)]
         return out
+
+    def _corner_fields(self) -> list[str]:
+        """The vehicle field of each layout corner, in layout order (``""`` for a vehicle whose corner fields are its
+        own, the quarter and 1/8 cars)."""
+        fields = [name for name, value in vars(self.vehicle).items() if hasattr(value, "kt")]
+        return fields if len(fields) == len(self.layout.corners) else [""] * len(self.layout.corners)
 
     def _check_statics(self) -> None:
         """Every tire presses on the road at rest, with at least 1/RATIO_LIMIT of the mean corner load; every static
@@ -165,26 +172,28 @@ class LinearModel:
         within the spring's static compression)."""
         loads = self.static_loads()
         weight = self.layout.total_mass * GRAVITY
-        for c in self.layout.corners:
-            where = f" of corner {c.name!r}" if c.name else ""
+        mean = weight / len(self.layout.corners)
+        for c, field in zip(self.layout.corners, self._corner_fields()):
+            where = f"{field}: " if field else ""
+            fields = ", ".join(f"{k} = {v:.6g}" for k, v in self._scalar_fields(field or None))
             tire = loads[element("tire", c.name)]
-            if not tire >= weight / len(self.layout.corners) / RATIO_LIMIT:
-                raise ParameterError(f"the static tire load{where} must be >= {1 / RATIO_LIMIT:g} of the mean corner "
-                                     f"load {weight / len(self.layout.corners):.6g} N (a tire cannot pull: "
-                                     f"vv_mujoco.bounds), got {tire:.6g} N")
-            deflections = [("tire", tire / c.kt)]
+            if not tire >= mean / RATIO_LIMIT:
+                raise ParameterError(f"{where}the static tire load must be >= {1 / RATIO_LIMIT:g} of the mean corner "
+                                     f"load {mean:.6g} N (a tire cannot pull: vv_mujoco.bounds), got {tire:.6g} N "
+                                     f"for {fields}")
+            deflections = [("tire", "kt", tire / c.kt)]
             if c.has_wheel:
-                deflections.append(("spring", loads[element("spring", c.name)] / c.ks))
-            for kind, value in deflections:
+                deflections.append(("spring", "ks", loads[element("spring", c.name)] / c.ks))
+            for kind, stiffness, value in deflections:
                 if not abs(value) <= MAX_STATIC_DEFLECTION:
-                    raise ParameterError(f"the static {kind} deflection{where} must be at most "
-                                         f"{MAX_STATIC_DEFLECTION:g} m (vv_mujoco.bounds.MAX_STATIC_DEFLECTION), got "
-                                         f"{value:.6g} m")
+                    raise ParameterError(f"{where}the static {kind} deflection (load / {field + '.' if field else ''}"
+                                         f"{stiffness}) must be at most {MAX_STATIC_DEFLECTION:g} m (vv_mujoco.bounds."
+                                         f"MAX_STATIC_DEFLECTION), got {value:.6g} m for {fields}")
             if c.stops is not None:
                 try:
                     c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
                 except ParameterError as error:
-                    raise ParameterError(f"{c.name + ': ' if c.name else ''}{error}") from None
+                    raise ParameterError(f"{where.replace(': ', '.stops: ') if field else ''}{error}") from None
 
     # ----------------------------------------------------------------------------------------------- assembly
     def _assemble(self) -> None:

@@ -39,10 +39,12 @@ import scipy.linalg
 from ._checks import ParameterError, one_of, shown
 from .roads import RoadPSD, track_ratio
 
-__all__ = ["RoadSystem", "delays", "input_cross_spectrum", "lyapunov_valid", "mean_squares", "METHODS", "ZETA_FLOOR"]
+__all__ = ["RoadSystem", "delays", "input_cross_spectrum", "lyapunov_valid", "mean_squares", "METHODS", "ZETA_FLOOR",
+           "LYAPUNOV_CONDITION", "lyapunov_condition"]
 
 METHODS = ("auto", "spectral", "lyapunov")
-"""The evaluators of :func:`mean_squares`: ``"auto"`` is Lyapunov when :func:`lyapunov_valid`, else spectral."""
+"""The evaluators of :func:`mean_squares`: ``"auto"`` is Lyapunov when :func:`lyapunov_valid` and the equation's
+condition is at most :data:`LYAPUNOV_CONDITION`, else spectral."""
 
 _POINTS = 24001  # log-spaced frequencies of the spectral integral
 _DECADES = 1e4  # an unbounded band reaches this factor below the slowest and above the fastest mode
@@ -51,6 +53,11 @@ ZETA_FLOOR = 1e-9
 damping ratio zeta has a mean square of order ``1 / zeta`` that float64 carries with a relative rounding error of
 about ``eps / zeta`` (2e-7 at this floor, ``eps = 2.2e-16``); below it, and for an undamped mode, the variance is
 reported as unbounded instead of returned."""
+LYAPUNOV_CONDITION = 1e8
+"""Largest condition ``||A|| / min |Re(lambda)|`` of the Lyapunov equation for which :func:`mean_squares` solves it
+[-]. Its solution carries a relative rounding error of about ``eps`` times this condition (2e-8 here); a lightly
+damped slow mode next to a fast one exceeds it (a 1.4 t wheel under a 7 kg body: 6.7e12, and 2.6e-4 error), and
+``method="auto"`` then integrates the spectrum instead, which stays accurate to about ``eps / zeta``."""
 _LOCAL_STEP = 0.05  # step of the asinh-spaced grid around a lightly damped resonance: 0.05 of its half-width there
 _LOCAL_REACH = 20.0  # the local grid reaches this many base-grid steps to either side of the resonance
 
@@ -170,7 +177,8 @@ def mean_squares(system: RoadSystem, road, layout, speed: float, *, tracks="iden
     Raises
     ------
     ParameterError
-        When ``method`` is "lyapunov" but not valid, or when an output's variance is unbounded for this road (e.g.
+        When ``method`` is "lyapunov" but not valid or ill-conditioned (:data:`LYAPUNOV_CONDITION`), when a mode is
+        undamped or damped below :data:`ZETA_FLOOR`, or when an output's variance is unbounded for this road (e.g.
         a direct feed of the white road rate, or a low-frequency drift, on a road without band limits).
     """
     method = one_of("method", method, set(METHODS))
@@ -180,6 +188,12 @@ def mean_squares(system: RoadSystem, road, layout, speed: float, *, tracks="iden
     valid = lyapunov_valid(road, layout, speed, tracks)
     if method == "lyapunov" and not valid:
         raise ParameterError("method 'lyapunov' needs w = 2, no band limit and one undelayed road input")
+    condition = lyapunov_condition(system.A)
+    if method == "lyapunov" and condition > LYAPUNOV_CONDITION:
+        raise ParameterError(f"method 'lyapunov' is ill-conditioned for this system: ||A|| / min |Re(lambda)| = "
+                             f"{condition:.3g} > {LYAPUNOV_CONDITION:g} (response.LYAPUNOV_CONDITION; a lightly damped "
+                             "slow mode beside a fast one); use method 'spectral' or 'auto'")
+    valid = valid and condition <= LYAPUNOV_CONDITION
     if method == "lyapunov" or (method == "auto" and valid):
         result = _lyapunov(system, road, speed)
     else:
@@ -198,6 +212,13 @@ def _modes(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     lam = lam[lam.imag >= 0.0]
     mag = np.abs(lam)
     return mag / (2 * np.pi), np.where(mag > 0.0, -lam.real / np.where(mag > 0.0, mag, 1.0), 0.0)
+
+
+def lyapunov_condition(A: np.ndarray) -> float:
+    """The condition ``||A||_2 / min |Re(lambda)|`` of the Lyapunov equation ``A P + P A^T + Q = 0`` [-]."""
+    lam = np.linalg.eigvals(A)
+    slowest = np.abs(lam.real).min()
+    return float(np.linalg.norm(A, 2) / slowest) if slowest > 0 else float("inf")
 
 
 def _check_damped(system: RoadSystem) -> None:

@@ -12,15 +12,21 @@ Proc. IMechE D 204:21-27 (invariant points).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import scipy.linalg
 
 from .. import response
-from .._checks import ParameterError, nonnegative, positive
+from .._checks import ParameterError, nonnegative, positive, shown
 from ..linear import LinearModel
 from ..params import element, split_element
 
-__all__ = ["DEFAULT_LQR_WEIGHTS", "LQR"]
+__all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "RICCATI_TOLERANCE"]
+
+RICCATI_TOLERANCE = 1e-8
+"""Largest Riccati residual of an accepted design, relative to the largest of the equation's terms [-] (the presets
+solve to 1e-15 to 1e-12)."""
 
 DEFAULT_LQR_WEIGHTS = {
     "body_accel": 1.0,
@@ -117,6 +123,9 @@ class LQR:
         corners = lm.layout.corner_names
         nq, nc = lm.M.shape[0], len(corners)
         self.nq, self.nc = nq, nc
+        if weights is not None and not isinstance(weights, Mapping):
+            raise ParameterError(f"weights must be a mapping {{name: weight >= 0}} (e.g. {{'body_accel': 1.0}}), got "
+                                 f"{shown(weights)}")
         self.weights = dict(DEFAULT_LQR_WEIGHTS if weights is None else weights)
         outputs, out_w, force_w = self._expand_weights(self.weights, lm, corners)
 
@@ -145,6 +154,13 @@ class LQR:
         self.P = 0.5 * (P + P.T)
         self.gain = np.linalg.solve(self.R, self.B.T @ self.P + self.N.T)
         Acl = self.A - self.B @ self.gain
+        if not (np.all(np.isfinite(self.P)) and np.all(np.isfinite(self.gain))):
+            raise ParameterError("weights: no finite Riccati solution for these weights (their magnitudes are too far "
+                                 "apart for float64)")
+        if self._relative_residual() > RICCATI_TOLERANCE:
+            raise ParameterError(f"weights: the Riccati solution is inaccurate in float64 (relative residual "
+                                 f"{self._relative_residual():.2g} > {RICCATI_TOLERANCE:g}); bring the weights closer "
+                                 "together")
         if np.linalg.eigvals(Acl).real.max() >= 0.0:
             raise ParameterError("weights: the Riccati solution does not stabilize the closed loop")
         if np.abs(Ey).max(initial=0.0) > 0.0:
@@ -194,6 +210,14 @@ class LQR:
         """Eigenvalues of ``A - B K`` [rad/s], ordered by magnitude."""
         lam = np.linalg.eigvals(self.A - self.B @ self.gain)
         return lam[np.argsort(np.abs(lam))]
+
+    def _relative_residual(self) -> float:
+        """The Riccati residual over the largest of its terms ``A^T P``, ``Q`` and ``K^T R K``."""
+        P, B, N = self.P, self.B, self.N
+        coupling = (P @ B + N) @ np.linalg.solve(self.R, B.T @ P + N.T)
+        res = self.A.T @ P + P @ self.A - coupling + self.Q
+        scale = max(np.abs(self.A.T @ P).max(), np.abs(self.Q).max(), np.abs(coupling).max(), 1e-300)
+        return float(np.abs(res).max() / scale)
 
     def riccati_residual(self) -> float:
         """Largest entry of the Riccati residual relative to the largest entry of Q."""

@@ -15,11 +15,50 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import ParameterError, array, finite, positive
+from ..bounds import MAX_GRADE, MAX_ROAD_HEIGHT, ROAD_LENGTH_RANGE, SPATIAL_FREQUENCY_RANGE
 from ._common import assign, road_function, scalar_like
 from .profiles import Profile
 
 __all__ = ["CosineBump", "HalfSineBump", "SpeedHump", "Pothole", "Step", "Ramp", "Sine", "SweptSine", "Composite",
            "compose"]
+
+
+def _height(name: str, value) -> float:
+    """A road-event height or amplitude [m]: > 0 and at most :data:`~vv_mujoco.bounds.MAX_ROAD_HEIGHT`."""
+    x = positive(name, value, "m")
+    if x > MAX_ROAD_HEIGHT:
+        raise ParameterError(f"{name} must be a finite number in (0, {MAX_ROAD_HEIGHT:g}] m (vv_mujoco.bounds."
+                             f"MAX_ROAD_HEIGHT), got {x:.6g} m")
+    return x
+
+
+def _length(name: str, value) -> float:
+    """A road-event length or wavelength [m] within :data:`~vv_mujoco.bounds.ROAD_LENGTH_RANGE`."""
+    x = positive(name, value, "m")
+    low, high = ROAD_LENGTH_RANGE
+    if not low <= x <= high:
+        raise ParameterError(f"{name} must be a length in [{low:g}, {high:g}] m (vv_mujoco.bounds.ROAD_LENGTH_RANGE), "
+                             f"got {x:.6g} m")
+    return x
+
+
+def _spatial(name: str, value) -> float:
+    """A spatial frequency [cycle/m] within :data:`~vv_mujoco.bounds.SPATIAL_FREQUENCY_RANGE`."""
+    x = positive(name, value, "cycle/m")
+    low, high = SPATIAL_FREQUENCY_RANGE
+    if not low <= x <= high:
+        raise ParameterError(f"{name} must be a spatial frequency in [{low:g}, {high:g}] cycle/m (vv_mujoco.bounds."
+                             f"SPATIAL_FREQUENCY_RANGE), got {x:.6g} cycle/m")
+    return x
+
+
+def _grade(value) -> float:
+    """A road grade [m/m] of magnitude at most :data:`~vv_mujoco.bounds.MAX_GRADE`."""
+    x = finite("slope", value, "m/m")
+    if abs(x) > MAX_GRADE:
+        raise ParameterError(f"slope must be a grade in [-{MAX_GRADE:g}, {MAX_GRADE:g}] m/m (vv_mujoco.bounds."
+                             f"MAX_GRADE), got {x:.6g}")
+    return x
 
 
 def _window(x, start: float, length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -42,8 +81,8 @@ class _Bump:
         amplitude = self._AMPLITUDE
         assign(
             self,
-            **{amplitude: positive(amplitude, getattr(self, amplitude), "m")},
-            length=positive("length", self.length, "m"),
+            **{amplitude: _height(amplitude, getattr(self, amplitude))},
+            length=_length("length", self.length),
             start=finite("start", self.start, "m"),
         )
 
@@ -53,13 +92,15 @@ class _Bump:
     def __call__(self, x):
         """Height z [m] at ``x`` [m]."""
         u, inside = _window(x, self.start, self.length)
-        return scalar_like(x, np.where(inside, self._amplitude() * self._shape(u / self.length), 0.0))
+        with np.errstate(over="ignore", invalid="ignore"):  # the shape far outside the window, masked out
+            return scalar_like(x, np.where(inside, self._amplitude() * self._shape(u / self.length), 0.0))
 
     def slope(self, x):
         """Exact slope dz/dx = (A/L) f'(u/L) [m/m] at ``x`` [m]; 0 outside [start, start + L)."""
         u, inside = _window(x, self.start, self.length)
         gain = self._amplitude() / self.length
-        return scalar_like(x, np.where(inside, gain * self._shape_slope(u / self.length), 0.0))
+        with np.errstate(over="ignore", invalid="ignore"):
+            return scalar_like(x, np.where(inside, gain * self._shape_slope(u / self.length), 0.0))
 
 
 def _haversine(s):
@@ -209,11 +250,12 @@ class Step:
         height = finite("height", self.height, "m")
         if height == 0.0:
             raise ParameterError(f"height must be a finite non-zero number m, got {self.height!r}")
+        _height("height", abs(height))
         assign(
             self,
             height=height,
             start=finite("start", self.start, "m"),
-            ramp_length=positive("ramp_length", self.ramp_length, "m"),
+            ramp_length=_length("ramp_length", self.ramp_length),
         )
 
     def __call__(self, x):
@@ -248,9 +290,9 @@ class Ramp:
     def __init__(self, slope: float, start: float = 0.0, length: float | None = None):
         assign(
             self,
-            grade=finite("slope", slope, "m/m"),
+            grade=_grade(slope),
             start=finite("start", start, "m"),
-            length=None if length is None else positive("length", length, "m"),
+            length=None if length is None else _length("length", length),
         )
 
     def _run(self) -> float:
@@ -287,8 +329,8 @@ class Sine:
     def __post_init__(self):
         assign(
             self,
-            amplitude=positive("amplitude", self.amplitude, "m"),
-            wavelength=positive("wavelength", self.wavelength, "m"),
+            amplitude=_height("amplitude", self.amplitude),
+            wavelength=_length("wavelength", self.wavelength),
             phase=finite("phase", self.phase, "rad"),
         )
 
@@ -333,10 +375,10 @@ class SweptSine:
     def __post_init__(self):
         assign(
             self,
-            amplitude=positive("amplitude", self.amplitude, "m"),
-            n_start=positive("n_start", self.n_start, "cycle/m"),
-            n_end=positive("n_end", self.n_end, "cycle/m"),
-            length=positive("length", self.length, "m"),
+            amplitude=_height("amplitude", self.amplitude),
+            n_start=_spatial("n_start", self.n_start),
+            n_end=_spatial("n_end", self.n_end),
+            length=_length("length", self.length),
         )
 
     def frequency(self, x):

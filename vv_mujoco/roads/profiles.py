@@ -66,16 +66,22 @@ class Profile:
         if bad.size:
             i = bad[0]
             positive(f"x[{i + 1}] - x[{i}] (x must be strictly increasing)", float(steps[i]), "m")
-        assign(self, x=x, z=self._track("z", self.z, x.size))
+        assign(self, x=x, z=self._track("z", self.z, x))
         if self.z_right is not None:
-            assign(self, z_right=self._track("z_right", self.z_right, x.size))
+            assign(self, z_right=self._track("z_right", self.z_right, x))
 
     @staticmethod
-    def _track(name: str, value, size: int) -> np.ndarray:
-        """Validate one height track against the number of positions."""
+    def _track(name: str, value, x: np.ndarray) -> np.ndarray:
+        """Validate one height track against the positions: same length, and a finite slope on every segment."""
         arr = _frozen(name, value, "m")
-        if arr.size != size:
-            raise ParameterError(f"{name} must have the same length as x ({size} points), got {arr.size}")
+        if arr.size != x.size:
+            raise ParameterError(f"{name} must have the same length as x ({x.size} points), got {arr.size}")
+        with np.errstate(over="ignore", invalid="ignore"):
+            steep = np.flatnonzero(~np.isfinite(np.diff(arr) / np.diff(x)))
+        if steep.size:
+            i = int(steep[0])
+            raise ParameterError(f"{name}[{i + 1}] - {name}[{i}] must give a finite slope over x[{i + 1}] - x[{i}] = "
+                                 f"{x[i + 1] - x[i]:.3g} m, got {arr[i + 1] - arr[i]:.3g} m (a slope beyond float64)")
         return arr
 
     @property
