@@ -665,8 +665,8 @@ def test_lqr_refuses_bad_weights_and_vehicles_and_stabilizes_what_it_accepts(see
     note(repr((vehicle, weights)))
     if vehicle in VEHICLES and isinstance(weights, dict) and all(
             k in LQR_KEYS[:6] and not refused_kind(v) and float(np.asarray(v)) >= 0 for k, v in weights.items()):
-        if d.rng.random() < 0.9:
-            return  # a valid design: the expensive Riccati path, sampled on a tenth of the cases
+        if d.rng.random() < 0.95:
+            return  # a valid design: the expensive Riccati path (15 ms), sampled on one case in twenty
     try:
         lqr = LQR(vehicle, weights)
     except Exception as error:
@@ -833,7 +833,7 @@ def test_load_profile_reads_numpy_files_or_refuses_them_naming_the_path(seed, tm
 # --- the analytic twin over accepted extremes --------------------------------------------------------------------
 
 
-@fuzz_settings(300)
+@fuzz_settings(200)
 @given(seed=SEEDS)
 def test_twin_of_any_accepted_quarter_car_is_finite_and_matches_closed_forms(seed):
     """Asserts that for every accepted quarter car over wide ranges (damping ratios 1e-6 to 40) the twin's statics

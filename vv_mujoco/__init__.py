@@ -4,7 +4,8 @@ simulations cross-validated against their analytic linear twins.
 Use it as ``import vv_mujoco as vv``:
 
 * parameters: :class:`OneEighthCar`, :class:`QuarterCar`, :class:`Corner`, :class:`BicycleCar`, :class:`HalfCar`,
-  :class:`FullCar`, and documented parameter sets in :mod:`vv_mujoco.presets`;
+  :class:`FullCar`, documented parameter sets in :mod:`vv_mujoco.presets`, and the bounds every vehicle is checked
+  against at construction, with their reasons, in :mod:`vv_mujoco.bounds`;
 * the analytic twin :class:`LinearModel` (M, C, K, state space, modes, FRFs, RMS responses to ISO 8608 roads) and the
   one-DOF closed forms in :mod:`vv_mujoco.sdof` (:func:`step_metrics`, :func:`free_response`, ...);
 * nonlinear suspension elements in :mod:`vv_mujoco.elements` (:class:`BumpStops`, :class:`Damper`,
@@ -17,7 +18,7 @@ Use it as ``import vv_mujoco as vv``:
   and tire-road separation maps in :mod:`vv_mujoco.separation`;
 * every figure (matplotlib, the ``plot`` extra) in :mod:`vv_mujoco.plots`.
 
-The analytic modules (params, elements, linear, response, sdof, roads, metrics, control) never import MuJoCo;
+The analytic modules (params, bounds, elements, linear, response, sdof, roads, metrics, control) never import MuJoCo;
 ``import vv_mujoco`` loads MuJoCo lazily, on first use of :func:`build_model` or :class:`Simulator`. Units are SI;
 the sign convention and the corner names are written once in :mod:`vv_mujoco.params`.
 Without a display, importing the package picks a headless OpenGL backend for MuJoCo's renderer (EGL, else
@@ -28,7 +29,7 @@ from ._gl import choose_backend as _choose_backend
 
 _choose_backend()  # before anything imports MuJoCo, which reads MUJOCO_GL once
 
-from . import control, elements, metrics, presets, roads, sdof
+from . import bounds, control, elements, metrics, presets, roads, sdof
 from ._checks import ParameterError
 from .elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 from .linear import LinearModel, Mode, StateSpace
@@ -43,8 +44,8 @@ _LAZY = {"build_model": "mjcf", "Simulator": "sim", "Trajectory": "sim", "Simula
 
 __all__ = ["OneEighthCar", "QuarterCar", "Corner", "BicycleCar", "HalfCar", "FullCar", "LinearModel", "Mode",
            "StateSpace", "RoadPSD", "Profile", "ParameterError", "free_response", "step_metrics", "step_response",
-           "transmissibility", "presets", "roads", "sdof", "control", "elements", "metrics", "BumpStops", "Damper",
-           "SemiActiveDamper", "MRDamper", *_LAZY]
+           "transmissibility", "bounds", "presets", "roads", "sdof", "control", "elements", "metrics", "BumpStops",
+           "Damper", "SemiActiveDamper", "MRDamper", *_LAZY]
 
 
 def __getattr__(name):

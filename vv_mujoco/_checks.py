@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["ParameterError", "number", "is_number", "finite", "positive", "nonnegative", "in_range", "one_of", "integer",
-           "array", "writable_path", "shown"]
+__all__ = ["ParameterError", "number", "is_number", "finite", "positive", "nonnegative", "in_range", "one_of",
+           "integer", "array", "writable_path", "shown"]
 
 
 class ParameterError(ValueError):

@@ -65,8 +65,8 @@ set the two frequencies. The checks run in the vehicles' ``__post_init__`` (:mod
 from __future__ import annotations
 
 __all__ = ["RATIO_LIMIT", "MAX_DAMPED_SPREAD", "MAX_DAMPING_RATIO", "MAX_STATIC_DEFLECTION", "MAX_FREQUENCY",
-           "MASS_RANGE", "LENGTH_RANGE", "DAMPING_SPEED", "MAX_ROAD_PSD", "MAX_WAVINESS", "SPATIAL_FREQUENCY_RANGE", "MAX_ROAD_HEIGHT", "ROAD_LENGTH_RANGE",
-           "MAX_GRADE"]
+           "MASS_RANGE", "LENGTH_RANGE", "DAMPING_SPEED", "MAX_ROAD_PSD", "MAX_WAVINESS", "SPATIAL_FREQUENCY_RANGE",
+           "MAX_ROAD_HEIGHT", "ROAD_LENGTH_RANGE", "MAX_GRADE"]
 
 RATIO_LIMIT = 1e4
 """Largest ratio of two like quantities of one vehicle (either way), and of its highest to its lowest undamped natural

@@ -450,9 +450,9 @@ class LinearModel:
         try:
             return np.linalg.solve(Z, self.Kr[None] + 1j * w * self.Cr[None])
         except np.linalg.LinAlgError:
-            raise ParameterError("freqs_hz hits an undamped natural frequency of the model exactly "
-                                 f"({', '.join(f'{x:.6g}' for x in self.natural_frequencies())} Hz), where the response "
-                                 "is unbounded; move the frequency or add damping") from None
+            natural = ", ".join(f"{x:.6g}" for x in self.natural_frequencies())
+            raise ParameterError(f"freqs_hz hits an undamped natural frequency of the model exactly ({natural} Hz), "
+                                 "where the response is unbounded; move the frequency or add damping") from None
 
     def _output_frf(self, freqs_hz, name, Q=None) -> np.ndarray:
         """Output ``name`` per unit road height at each corner, shape (nf, ncorner); ``Q`` from :meth:`_road_frf`."""

@@ -13,6 +13,16 @@ Sign convention (used everywhere in vv_mujoco)
   and is never negative (the tire is unilateral).
 * The active suspension force is positive when it pushes the body up and the wheel down (Jazar & Marzbani 2024,
   eqs. 3.15-3.16).
+
+Validation
+----------
+Every field follows the scalar rule of :mod:`vv_mujoco._checks` (Python or numpy ints and floats; bools, strings,
+None and containers are refused) and its own range. Every vehicle is then checked as a whole against
+:mod:`vv_mujoco.bounds`: masses and lengths within their windows, ratios of like quantities (unsprung over sprung
+mass per corner, tire over spring stiffness, dynamic indices, ...) within 1e4, static deflections within 10 m,
+damping ratios within 50, natural frequencies within 10 kHz and a spread of 1e4, and positive static tire loads.
+A refusal is a :class:`~vv_mujoco.ParameterError` naming the fields, the allowed range and the unit, e.g.
+``"kt / ks must be in [0.0001, 10000] (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), got 5e-17: ..."``.
 """
 
 from __future__ import annotations
@@ -21,7 +31,7 @@ import math
 from dataclasses import dataclass, fields
 
 from ._checks import ParameterError, in_range, nonnegative, positive
-from .bounds import (DAMPING_SPEED, LENGTH_RANGE, MASS_RANGE, MAX_DAMPING_RATIO, MAX_FREQUENCY, MAX_STATIC_DEFLECTION,
+from .bounds import (DAMPING_SPEED, LENGTH_RANGE, MASS_RANGE, MAX_DAMPING_RATIO, MAX_STATIC_DEFLECTION,
                      RATIO_LIMIT)
 from .elements import BumpStops, Damper, MRDamper, SemiActiveDamper
 

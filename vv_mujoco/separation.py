@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import ParameterError, positive
+from ._checks import ParameterError, array, in_range, positive
 from .linear import LinearModel
 from .params import element
 from .roads import Sine
@@ -64,11 +64,11 @@ def separation_map(vehicle, freqs_hz, amplitudes, *, corner: str | None = None, 
     cycles : float
         Length of the steady window in road periods.
     """
-    freqs = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
-    amps = np.atleast_1d(np.asarray(amplitudes, dtype=float))
-    if (freqs <= 0).any() or (amps <= 0).any():
-        raise ParameterError("freqs_hz and amplitudes must be > 0 (Hz, m)")
+    freqs = np.atleast_1d(array("freqs_hz", freqs_hz, "Hz", ndims=(0, 1), low=0.0, strict=True, nonempty=True))
+    amps = np.atleast_1d(array("amplitudes", amplitudes, "(m, or multiples of the limit with relative)",
+                               ndims=(0, 1), low=0.0, strict=True, nonempty=True))
     speed, settle = positive("speed", speed, "m/s"), positive("settle", settle, "s")
+    cycles = positive("cycles", cycles, "(road periods)")
     lm = LinearModel(vehicle)
     names = lm.layout.corner_names
     corner = names[0] if corner is None else corner
@@ -101,6 +101,8 @@ def separation_onset(vehicle, freqs_hz, *, corner: str | None = None, span: floa
                      **kwargs) -> dict:
     """The smallest simulated amplitude [m] that separates, per frequency, on a grid of relative step ``step``
     within ``1 +- span`` of the analytic limit; returns ``onset``, ``limit`` and their ratio ``onset / limit``."""
+    span = in_range("span", span, 0.0, 1.0, "(relative to the limit)", closed=False)
+    step = in_range("step", step, 0.0, span, "(relative to the limit)", closed=False)
     ratios = np.arange(1.0 - span, 1.0 + span + step / 2, step)
     result = separation_map(vehicle, freqs_hz, ratios, corner=corner, relative=True, **kwargs)
     first = np.argmax(result.separated, axis=1)

@@ -25,7 +25,7 @@ import numpy as np
 import scipy.linalg
 import scipy.signal
 
-from .._checks import ParameterError, array, positive
+from .._checks import ParameterError, array, integer, positive
 
 __all__ = ["MIN_FILTER_FS", "WEIGHTINGS", "ChunkFilter", "Weighting", "sampling_rate", "weighted",
            "weighting_magnitude", "weighting_response", "weighting_sos"]
@@ -328,7 +328,11 @@ class ChunkFilter:
     """
 
     def __init__(self, sos: np.ndarray, steps: int):
-        A, B, C, D = _cascade(np.asarray(sos, dtype=float))
+        sos = array("sos", sos, "(second-order sections)", ndims=(2,), nonempty=True)
+        if sos.shape[1] != 6:
+            raise ParameterError(f"sos must have 6 columns (b0, b1, b2, a0, a1, a2), got shape {sos.shape}")
+        steps = integer("steps", steps, 1, 10**4, "(samples per call)")
+        A, B, C, D = _cascade(sos)
         n = A.shape[0]
         powers = [np.eye(n)]
         for _ in range(steps):

@@ -317,7 +317,8 @@ def _read_npy(path: str) -> tuple[np.ndarray, None]:
     try:
         data = np.load(path, allow_pickle=False)
     except Exception as error:  # corrupt header or data, an object array (needs pickle), a truncated file
-        raise ParameterError(f"{path}: not a readable .npy array of numbers ({type(error).__name__}: {error})") from None
+        raise ParameterError(f"{path}: not a readable .npy array of numbers ({type(error).__name__}: "
+                             f"{error})") from None
     if data.dtype.names is not None:
         return _columns_from(path, {n: data[n] for n in data.dtype.names}, "fields"), None
     return _numeric(path, "the array", data), None
