@@ -45,8 +45,10 @@ scale, each with its reason:
   resolves next to the physics.
 * Static loads: every tire must press on the road at rest (a tire cannot pull, so a non-positive load is an
   impossible equilibrium), with at least ``1 / RATIO_LIMIT`` of the mean corner load, so that the sign is not a
-  rounding error; a bump stop's limits lie outside the static equilibrium, within ``MAX_STATIC_DEFLECTION``, and the
-  rebound limit within the spring's static compression.
+  rounding error; a bump stop's limits lie outside the static equilibrium by at least ``1 / RATIO_LIMIT`` of the
+  spring's static compression (nearer, the stop is engaged at rest for any practical purpose and the linear twin,
+  which leaves it out, describes no motion at all), within ``MAX_STATIC_DEFLECTION``, and the rebound limit within
+  the spring's static compression.
 
 Road spectra (:class:`~vv_mujoco.roads.RoadPSD`) have bounds of the same kind: :data:`MAX_ROAD_PSD` (1 m^3, four
 times the mean of ISO 8608's roughest class H, 0.26 m^3), :data:`MAX_WAVINESS` (10; ISO 8608 fits w = 2 and measured

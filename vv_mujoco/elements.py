@@ -88,8 +88,9 @@ class BumpStops:
         _like("k_rebound / k", self.k_rebound / self.k, f"k = {self.k:.6g} N/m, k_rebound = {self.k_rebound:.6g} N/m")
 
     def check(self, ks: float, sag: float = math.inf) -> None:
-        """Raise unless both slopes are at least ``ks`` [N/m] and at most ``RATIO_LIMIT ks`` (vv_mujoco.bounds), and
-        the rebound limit lies within the static spring compression ``sag`` [m]."""
+        """Raise unless both slopes are at least ``ks`` [N/m] and at most ``RATIO_LIMIT ks`` (vv_mujoco.bounds), the
+        rebound limit lies within the static spring compression ``sag`` [m], and both limits are at least
+        ``sag / RATIO_LIMIT`` from the equilibrium."""
         ks = positive("ks", ks, "N/m")
         sag = number("sag", sag, "m", allow_inf=True)
         for name in ("k", "k_rebound"):
@@ -102,6 +103,12 @@ class BumpStops:
         if self.rebound > sag:
             raise ParameterError(f"BumpStops.rebound must be in (0, {sag:.6g}] m, the static spring compression "
                                  f"(a larger limit lies beyond the spring's free length), got {self.rebound:.6g} m")
+        for name in ("compression", "rebound"):
+            if math.isfinite(sag) and getattr(self, name) < sag / RATIO_LIMIT:
+                raise ParameterError(f"BumpStops.{name} must be >= the static spring compression / {RATIO_LIMIT:g} = "
+                                     f"{sag / RATIO_LIMIT:.3g} m (vv_mujoco.bounds.RATIO_LIMIT: a limit closer to "
+                                     f"the equilibrium is engaged at rest for any practical purpose), got "
+                                     f"{getattr(self, name):.3g} m")
 
     def scaled(self, factor: float) -> "BumpStops":
         """These stops with the stiffnesses multiplied by ``factor`` (limits unchanged)."""
