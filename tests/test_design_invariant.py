@@ -15,7 +15,7 @@ import vv_mujoco as vv
 from conftest import QUARTER_CARS
 from design_support import sine_dwell
 from vv_mujoco.design import invariant_frequencies, natural_frequencies
-from vv_mujoco.design.invariant import INVARIANT_OUTPUTS
+from vv_mujoco.design.invariant import INVARIANT_OUTPUTS, family_magnitude
 
 UNDAMPED_TIRES = {name: car for name, car in QUARTER_CARS.items() if car.ct == 0}
 
@@ -27,14 +27,13 @@ def _with_cs(car, cs):
 @pytest.mark.parametrize("name", list(UNDAMPED_TIRES))
 def test_natural_frequencies_equal_the_eigen_analysis(name):
     """Asserts body and wheel frequencies equal LinearModel's undamped eigenvalues, the locked frequency the
-    oscillatory pole of a car with a near-rigid damper (1e9 N s/m), and the Gillespie approximations their formulas."""
+    eigenfrequency of one mass ms + mu on the tire (a 1/8 car), and the Gillespie approximations their formulas."""
     car = UNDAMPED_TIRES[name]
     f = natural_frequencies(car)
     body, wheel = vv.LinearModel(car).natural_frequencies()
     assert f["body_hz"] == pytest.approx(body, rel=1e-12) and f["wheel_hz"] == pytest.approx(wheel, rel=1e-12)
-    lam = vv.LinearModel(_with_cs(car, 1e9)).eigenvalues()
-    oscillatory = lam[np.abs(lam.imag) > 1e-6][0]
-    assert f["locked_hz"] == pytest.approx(abs(oscillatory) / (2 * np.pi), rel=1e-6)
+    (locked,) = vv.LinearModel(vv.OneEighthCar(m=car.ms + car.mu, k=car.kt, c=0.0)).natural_frequencies()
+    assert f["locked_hz"] == pytest.approx(locked, rel=1e-12)
     assert f["ride_hz"] == pytest.approx(np.sqrt(car.ks * car.kt / (car.ks + car.kt) / car.ms) / (2 * np.pi), rel=1e-14)
     assert f["wheel_hop_hz"] == pytest.approx(np.sqrt((car.ks + car.kt) / car.mu) / (2 * np.pi), rel=1e-14)
 
@@ -62,11 +61,14 @@ def test_body_invariant_points_have_the_closed_forms():
 @pytest.mark.parametrize("output", INVARIANT_OUTPUTS)
 def test_invariant_magnitudes_do_not_depend_on_the_damping(name, output):
     """Asserts |H| from LinearModel.frf at every predicted point is the predicted value, to 1e-8, for cs from 0 to
-    1e4 x nominal, and that 2 % off the point the same dampings spread |H| by more than 1 %."""
+    the largest damping the vehicle bounds accept (0.99 x MAX_DAMPING_RATIO against the spring and the reduced
+    mass), and that 2 % off the point the same dampings spread |H| by more than 1 %."""
     car = UNDAMPED_TIRES[name]
     points = invariant_frequencies(car, output)
     assert points
-    factors = [0.0, 0.01, 0.1, 0.5, 1.0, 2.0, 10.0, 100.0, 1e4]
+    reduced = car.ms * car.mu / (car.ms + car.mu)
+    cs_max = 0.99 * vv.bounds.MAX_DAMPING_RATIO * 2 * np.sqrt(car.ks * reduced)
+    factors = [0.0, 0.01, 0.1, 0.5, 1.0, 2.0, 10.0, cs_max / car.cs]
     for p in points:
         values = np.array([abs(vv.LinearModel(_with_cs(car, f * car.cs)).frf([p.freq_hz], output)[0])
                            for f in factors])
@@ -111,3 +113,21 @@ def test_mujoco_frfs_cross_at_the_invariant_points(name):
             assert spread <= 0.01, (out, p.freq_hz, values)
             assert np.abs(values / p.magnitude - 1).max() <= 0.01, (out, p.freq_hz, values, p.magnitude)
     print(f"{name}: worst spread of MuJoCo |H| at the invariant points over 0.1x-10x cs: {100 * worst:.3f} %")
+
+
+@pytest.mark.parametrize("name", list(UNDAMPED_TIRES))
+def test_damping_family_equals_the_twin_and_its_locked_limit_the_one_mass_car(name):
+    """Asserts the bilinear family |H(cs)| equals LinearModel's FRF at 0-10x the nominal damping (rtol 1e-9) for
+    every output, and its ``cs = inf`` member the closed form of the locked car, one mass ms + mu on the tire:
+    ``|X_s/Y| = kt / |kt - (ms + mu) w^2|``, times w^2 for the acceleration."""
+    car = UNDAMPED_TIRES[name]
+    f = np.geomspace(0.3, 30.0, 200)
+    for output in INVARIANT_OUTPUTS:
+        for factor in (0.0, 0.1, 1.0, 10.0):
+            twin = np.abs(vv.LinearModel(_with_cs(car, car.cs * factor)).frf(f, output))
+            np.testing.assert_allclose(family_magnitude(car, output, f, car.cs * factor), twin, rtol=1e-9)
+    w = 2 * np.pi * f
+    locked = car.kt / np.abs(car.kt - (car.ms + car.mu) * w**2)
+    np.testing.assert_allclose(family_magnitude(car, "body_disp", f, np.inf), locked, rtol=1e-12)
+    np.testing.assert_allclose(family_magnitude(car, "body_accel", f, np.inf), locked * w**2, rtol=1e-12)
+    np.testing.assert_allclose(family_magnitude(car, "suspension_travel", f, np.inf), 0.0, atol=0.0)

@@ -15,7 +15,8 @@ from design_support import PeriodicRoad, steady_rms
 from vv_mujoco.design import (OneEighthFamily, QuarterCarFamily, comfort_optimal_damping, design_chart,
                               design_curve, grid_design_curve, quarter_car_white_variances, white_velocity_intensity,
                               white_velocity_road)
-from vv_mujoco.design.rms import DesignChart, one_eighth_white_travel_variance, rms
+from vv_mujoco.design.rms import DesignChart, rms
+from vv_mujoco.design.white import one_eighth_white_travel_variance
 
 SPEED = 20.0  # [m/s]
 ISO_C = vv.RoadPSD.iso8608("C", n_min=0.011, n_max=2.83)

@@ -85,9 +85,10 @@ def test_coulomb_free_response_equals_stick_slip_integration(x0, v0):
 def test_mujoco_regularized_friction_follows_the_coulomb_closed_form():
     """Asserts a MuJoCo quarter car on a near-rigid tire with only a friction damper (vv.Damper(friction=F0),
     regularized below vf = 1 mm/s), released from a slowly applied active force, stops where and when the closed
-    form from the release state predicts: positions within sum_j 2 vf^2 / a_j and times within sum_j 2 vf / a_j
-    (a_j the acceleration at reversal j: the regularization acts only there), and it rests inside |x| <= d."""
-    ms, mu, ks, kt, F0, vf = 100.0, 200.0, 4000.0, 2e8, 40.0, 1e-3
+    form from the release state predicts: positions within sum_j 2 vf^2 / a_j (a_j the acceleration at reversal j:
+    the regularization acts only there) plus the tire's deflection under the suspension force, times within
+    sum_j 2 vf / a_j, and it rests inside |x| <= d."""
+    ms, mu, ks, kt, F0, vf = 100.0, 200.0, 4000.0, 4e7, 40.0, 1e-3  # kt: the stiffest tire the bounds accept (1e4 ks)
     d, wn = F0 / ks, np.sqrt(ks / ms)
     car = vv.QuarterCar(ms, mu, ks, 0.0, kt, damper=vv.Damper(friction=F0, friction_speed=vf))
     ramp, release = 0.9, 1.0  # [s]
@@ -108,7 +109,11 @@ def test_mujoco_regularized_friction_follows_the_coulomb_closed_form():
     # the acceleration is a = wn^2 (|x_j| - d); the mass moves at most 2 vf^2 / a meanwhile.
     accel = wn**2 * (np.abs(np.concatenate([[x1], predicted["positions"][:-1]])) - d)
     window = np.cumsum(2 * vf / accel)
-    assert np.all(np.abs(x[found] - predicted["positions"]) <= np.cumsum(2 * vf**2 / accel)), x[found]
+    # The tire is stiff, not rigid (kt = 1e4 ks, the bounds' limit): the travel differs from the rigid-base coordinate
+    # of the closed form by the wheel's deflection under the suspension force, at most (ks |x| + F0) / kt, at the
+    # release state the prediction starts from and at each stop.
+    compliance = (ks * abs(x1) + F0) / kt + (ks * np.abs(predicted["positions"]) + F0) / kt
+    assert np.all(np.abs(x[found] - predicted["positions"]) <= np.cumsum(2 * vf**2 / accel) + compliance), x[found]
     assert np.all(np.abs(trajectory.t[found] - release - predicted["times"]) <= window + 2 * dt)
     assert abs(x[found[-1]]) <= d
     print(f"Coulomb in MuJoCo: stop position errors / d {np.abs(x[found] - predicted['positions']) / d}, bars / d "

@@ -19,13 +19,20 @@ import numpy as np
 import scipy.linalg
 
 from . import response
-from ._checks import ParameterError, one_of, positive
+from ._checks import ParameterError, array, one_of, positive, shown
+from .bounds import MAX_DAMPED_SPREAD, MAX_FREQUENCY, MAX_STATIC_DEFLECTION, RATIO_LIMIT
 from .params import GRAVITY, Layout, element
 from .response import RoadSystem
+from .roads import Profile
 
 __all__ = ["LinearModel", "Mode", "StateSpace"]
 
 _BODY_MODE_NAMES = {"heave": "body bounce", "pitch": "body pitch", "roll": "body roll"}
+
+
+def _frequencies(freqs_hz) -> np.ndarray:
+    """Frequencies [Hz] of a frequency response: a number or a 1-D array of finite numbers >= 0, as a 1-D array."""
+    return np.atleast_1d(array("freqs_hz", freqs_hz, "Hz", ndims=(0, 1), low=0.0))
 
 
 @dataclass(frozen=True)
@@ -107,17 +114,86 @@ class LinearModel:
     """
 
     def __init__(self, vehicle):
+        layout = getattr(vehicle, "layout", None)
+        if not callable(layout):
+            raise ParameterError(f"vehicle must be a vv_mujoco vehicle (OneEighthCar, QuarterCar, BicycleCar, HalfCar "
+                                 f"or FullCar), got {type(vehicle).__name__}")
         self.vehicle = vehicle
-        self.layout: Layout = vehicle.layout()
+        self.layout: Layout = layout()
         self._assemble()
-        self._check_stops()
+        self._check_spectrum()
+        self._check_statics()
 
-    def _check_stops(self) -> None:
-        """Bump stops must lie outside static equilibrium: a rebound limit within each spring's static compression."""
+    def _check_spectrum(self) -> None:
+        """The eigenvalue bounds of :mod:`vv_mujoco.bounds`: undamped natural frequencies positive, at most
+        MAX_FREQUENCY and within a spread of RATIO_LIMIT; damped eigenvalue magnitudes within MAX_DAMPED_SPREAD."""
+        with np.errstate(all="ignore"):
+            omega2 = scipy.linalg.eigvalsh(self.K, self.M)
+            lam = np.abs(np.linalg.eigvals(self._first_order()[0]))
+        if not (np.all(np.isfinite(omega2)) and omega2.min() > 0.0):
+            raise ParameterError(f"the stiffness matrix K of this {type(self.vehicle).__name__} is singular in float64 "
+                                 f"(natural frequencies^2 {omega2.min():.3g} to {omega2.max():.3g} rad^2/s^2); "
+                                 "see vv_mujoco.bounds for the ranges that keep it computable")
+        freqs = np.sqrt(omega2) / (2 * np.pi)
+        fields = ", ".join(f"{k} = {v:.6g}" for k, v in self._scalar_fields())
+        if freqs.max() > MAX_FREQUENCY:
+            raise ParameterError(f"the highest natural frequency must be <= {MAX_FREQUENCY:g} Hz (vv_mujoco.bounds."
+                                 f"MAX_FREQUENCY), got {freqs.max():.4g} Hz for {fields}")
+        spread = freqs.max() / freqs.min()
+        if spread > RATIO_LIMIT:
+            raise ParameterError(f"the natural frequencies must span at most a ratio of {RATIO_LIMIT:g} "
+                                 f"(dimensionless, vv_mujoco.bounds.RATIO_LIMIT), got {freqs.min():.4g} to "
+                                 f"{freqs.max():.4g} Hz (a ratio of {spread:.3g}) for {fields}")
+        if lam.min() <= 0.0 or lam.max() / lam.min() > MAX_DAMPED_SPREAD:
+            raise ParameterError(f"the damped eigenvalue magnitudes must span at most a ratio of "
+                                 f"{MAX_DAMPED_SPREAD:g} (dimensionless, vv_mujoco.bounds.MAX_DAMPED_SPREAD), got "
+                                 f"{lam.min():.4g} to {lam.max():.4g} rad/s for {fields}")
+
+    def _scalar_fields(self, corner: str | None = None):
+        """``(name, value)`` of the vehicle's numeric fields for the messages: the top-level ones, and those of every
+        corner (or of the corner whose field is ``corner``), as ``front_left.kt``."""
+        out = []
+        for name, value in vars(self.vehicle).items():
+            if isinstance(value, float):
+                out.append((name, value))
+            elif hasattr(value, "kt") and corner in (None, name):
+                out += [(f"{name}.{k}", v) for k, v in vars(value).items() if isinstance(v, float)]
+        return out
+
+    def _corner_fields(self) -> list[str]:
+        """The vehicle field of each layout corner, in layout order (``""`` for a vehicle whose corner fields are its
+        own, the quarter and 1/8 cars)."""
+        fields = [name for name, value in vars(self.vehicle).items() if hasattr(value, "kt")]
+        return fields if len(fields) == len(self.layout.corners) else [""] * len(self.layout.corners)
+
+    def _check_statics(self) -> None:
+        """Every tire presses on the road at rest, with at least 1/RATIO_LIMIT of the mean corner load; every static
+        deflection is at most MAX_STATIC_DEFLECTION; bump stops lie outside static equilibrium (the rebound limit
+        within the spring's static compression)."""
         loads = self.static_loads()
-        for c in self.layout.corners:
+        weight = self.layout.total_mass * GRAVITY
+        mean = weight / len(self.layout.corners)
+        for c, field in zip(self.layout.corners, self._corner_fields()):
+            where = f"{field}: " if field else ""
+            fields = ", ".join(f"{k} = {v:.6g}" for k, v in self._scalar_fields(field or None))
+            tire = loads[element("tire", c.name)]
+            if not tire >= mean / RATIO_LIMIT:
+                raise ParameterError(f"{where}the static tire load must be >= {1 / RATIO_LIMIT:g} of the mean corner "
+                                     f"load {mean:.6g} N (a tire cannot pull: vv_mujoco.bounds), got {tire:.6g} N "
+                                     f"for {fields}")
+            deflections = [("tire", "kt", tire / c.kt)]
+            if c.has_wheel:
+                deflections.append(("spring", "ks", loads[element("spring", c.name)] / c.ks))
+            for kind, stiffness, value in deflections:
+                if not abs(value) <= MAX_STATIC_DEFLECTION:
+                    raise ParameterError(f"{where}the static {kind} deflection (load / {field + '.' if field else ''}"
+                                         f"{stiffness}) must be at most {MAX_STATIC_DEFLECTION:g} m (vv_mujoco.bounds."
+                                         f"MAX_STATIC_DEFLECTION), got {value:.6g} m for {fields}")
             if c.stops is not None:
-                c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
+                try:
+                    c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
+                except ParameterError as error:
+                    raise ParameterError(f"{where.replace(': ', '.stops: ') if field else ''}{error}") from None
 
     # ----------------------------------------------------------------------------------------------- assembly
     def _assemble(self) -> None:
@@ -219,6 +295,16 @@ class LinearModel:
             (nt, ncorner) road heights [m] and rates [m/s] under the corners.
         """
         o = self._outputs[self._check_output(name)]
+        nq, nc = self.M.shape[0], len(self.layout.corners)
+        records = []
+        for field, value, unit, width in (("q", q, "m", nq), ("qd", qd, "m/s", nq), ("qdd", qdd, "m/s^2", nq),
+                                          ("road", road, "m", nc), ("road_rate", road_rate, "m/s", nc)):
+            x = array(field, value, unit, ndims=(2,))
+            if x.shape[1] != width or (records and x.shape[0] != records[0].shape[0]):
+                rows = records[0].shape[0] if records else "nt"
+                raise ParameterError(f"{field} must have shape ({rows}, {width}), got {x.shape}")
+            records.append(x)
+        q, qd, qdd, road, road_rate = records
         return q @ o.cq + qd @ o.cv + qdd @ o.ca + road @ o.dr + road_rate @ o.dv
 
     # ---------------------------------------------------------------------------------------- state space
@@ -271,7 +357,7 @@ class LinearModel:
         outputs : sequence of str, optional
             Output names (default all :attr:`outputs`).
         """
-        names = self.outputs if outputs is None else tuple(map(self._check_output, outputs))
+        names = self.outputs if outputs is None else self._check_outputs(outputs)
         A, Minv = self._first_order()
         nq, nc = self.M.shape[0], len(self.layout.corners)
         G = self.static_shape()
@@ -358,9 +444,15 @@ class LinearModel:
     # ------------------------------------------------------------------------------------ frequency response
     def _road_frf(self, freqs_hz) -> np.ndarray:
         """Coordinate responses per unit road height at each corner, shape (nf, nq, ncorner) [m/m, rad/m]."""
-        w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)[:, None, None]
+        f = np.asarray(freqs_hz, dtype=float)
+        w = 2 * np.pi * f[:, None, None]
         Z = self.K[None] - w**2 * self.M[None] + 1j * w * self.C[None]
-        return np.linalg.solve(Z, self.Kr[None] + 1j * w * self.Cr[None])
+        try:
+            return np.linalg.solve(Z, self.Kr[None] + 1j * w * self.Cr[None])
+        except np.linalg.LinAlgError:
+            natural = ", ".join(f"{x:.6g}" for x in self.natural_frequencies())
+            raise ParameterError(f"freqs_hz hits an undamped natural frequency of the model exactly ({natural} Hz), "
+                                 "where the response is unbounded; move the frequency or add damping") from None
 
     def _output_frf(self, freqs_hz, name, Q=None) -> np.ndarray:
         """Output ``name`` per unit road height at each corner, shape (nf, ncorner); ``Q`` from :meth:`_road_frf`."""
@@ -402,6 +494,7 @@ class LinearModel:
         numpy.ndarray
             Complex response, shape ``(len(freqs_hz),)``.
         """
+        freqs_hz = _frequencies(freqs_hz)
         H = self._output_frf(freqs_hz, self._check_output(output))
         names = self.layout.corner_names
         if corner is not None:
@@ -427,6 +520,7 @@ class LinearModel:
         if corner is None and len(names) > 1:
             raise ParameterError(f"corner must be one of {list(names)} for a model with several corners")
         corner = names[0] if corner is None else one_of("corner", corner, names)
+        freqs_hz = array("freqs_hz", freqs_hz, "Hz", ndims=(0, 1), low=0.0, strict=True, nonempty=True)
         H = self.frf(freqs_hz, element("tire_force", corner), corner=corner)
         return self.static_loads()[element("tire", corner)] / np.abs(H)
 
@@ -444,9 +538,16 @@ class LinearModel:
         return sign[None] * np.exp(-1j * w * tau[None])
 
     def _check_output(self, output):
-        if output not in self._outputs:
-            raise ParameterError(f"output must be one of {list(self._outputs)}, got {output!r}")
+        if not isinstance(output, str) or output not in self._outputs:
+            raise ParameterError(f"output must be one of {list(self._outputs)}, got {shown(output)}")
         return output
+
+    def _check_outputs(self, outputs) -> tuple[str, ...]:
+        """A sequence of output names (not one name: a str would be read letter by letter)."""
+        if isinstance(outputs, str) or not hasattr(outputs, "__iter__"):
+            raise ParameterError(f"outputs must be a sequence of output names (e.g. ['body_accel']), got "
+                                 f"{shown(outputs)}")
+        return tuple(map(self._check_output, outputs))
 
     # ------------------------------------------------------------------------------------------ random roads
     def default_rms_outputs(self) -> tuple[str, ...]:
@@ -486,7 +587,7 @@ class LinearModel:
             When an output's variance is unbounded for this road (e.g. 1/8-car acceleration with no ``n_max``).
         """
         speed = positive("speed", speed, "m/s")
-        system = self.road_system(self.default_rms_outputs() if outputs is None else outputs)
+        system = self.road_system(self.default_rms_outputs() if outputs is None else self._check_outputs(outputs))
         mean_squares = response.mean_squares(system, road, self.layout, speed, tracks=tracks, method=method)
         return {name: float(np.sqrt(value)) for name, value in mean_squares.items()}
 
@@ -500,6 +601,8 @@ class LinearModel:
         the scatter that separates one realization from the ensemble of :meth:`rms`.
         """
         speed = positive("speed", speed, "m/s")
+        if not isinstance(profile, Profile):
+            raise ParameterError(f"profile must be a vv_mujoco.Profile, got {shown(profile)}")
         x = np.asarray(profile.x, dtype=float)
         step = np.diff(x)
         tracks = [np.asarray(z, dtype=float) for z in (profile.z, profile.z_right) if z is not None]
@@ -515,7 +618,7 @@ class LinearModel:
         track = np.minimum(self._track_of(), len(tracks) - 1)
         tau = self.delays(speed)
         R = Z[track].T * np.exp(-2j * np.pi * freqs[:, None] * tau[None, :])  # (nk, ncorner)
-        outputs = self.default_rms_outputs() if outputs is None else tuple(map(self._check_output, outputs))
+        outputs = self.default_rms_outputs() if outputs is None else self._check_outputs(outputs)
         Q = self._road_frf(freqs)
         return {name: float(np.sqrt(0.5 * np.sum(np.abs(np.sum(self._output_frf(freqs, name, Q) * R, axis=1)) ** 2)))
                 for name in outputs}

@@ -106,6 +106,7 @@ class Plant:
         self.model = build_model(vehicle, timestep=timestep, tire=tire, tracks=tracks, measurements=measurements,
                                  lag=lag, force_limit=force_limit, damping_range=damping_range, twin=self.twin)
         _warn_stiff_laws(self.layout.corners, self.timestep)
+        _warn_unresolved(self.twin, self.timestep)
         self._index()
         self.q_eq = self._equilibrium()
         data = mujoco.MjData(self.model)
@@ -273,7 +274,8 @@ class Plant:
         """Contact mode: the tire damper force ``ct (z_road' - z_wheel')`` [N], the tire actuators' controls."""
         return self.tire_damping * (road_rate - qvel[self.wheel_v])
 
-    def road_controls(self, s: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def road_controls(self, s: np.ndarray, rate: np.ndarray, *, rate_before=None,
+                      sunk=None) -> tuple[np.ndarray, np.ndarray]:
         """Contact mode: the applied forces (nstep, nv) and mocap positions (nstep, nmocap * 3) that move each road
         surface so that distance ``s`` [m] (nstep, nc) is under its corner, rising at ``rate`` [m/s].
 
@@ -281,15 +283,20 @@ class Plant:
         ``rate_k`` through step k, and the mocap's z, ``-dt sum_{i<k} rate_i``, cancels the height it gains, so the
         surface itself stays in place while the contact sees its velocity. A constant force balances the static
         contact load on it (tire load, tread weight and down-force), so only the dynamic tire force acts on the
-        surface's velocity: ``dF dt / ROAD_MASS``, below 1e-9 m/s per step.
+        surface's velocity: ``dF dt / ROAD_MASS``, below 1e-9 m/s per step. A later part of a run continues an
+        earlier one with ``rate_before``, the rate of the step before ``s[0]`` (default ``rate[0]``), and ``sunk``
+        [m], the mocap z before it, ``-dt sum rate_i`` over the earlier steps (default 0).
         """
         dt = self.timestep
+        before = rate[:1] if rate_before is None else np.reshape(rate_before, (1, self.nc))
         force = np.zeros((s.shape[0], self.model.nv))
-        force[:, self.road_z_v] = ROAD_MASS * np.diff(rate, axis=0, prepend=rate[:1]) / dt + self.road_reaction
+        force[:, self.road_z_v] = ROAD_MASS * np.diff(rate, axis=0, prepend=before) / dt + self.road_reaction
         mocap = np.zeros((s.shape[0], self.model.nmocap, 3))
         mocap[:, self.road_mocap, 0] = np.array([c.x for c in self.layout.corners]) - s
         mocap[:, self.road_mocap, 1] = [c.y for c in self.layout.corners]
-        mocap[:, self.road_mocap, 2] = -dt * np.concatenate([np.zeros((1, self.nc)), np.cumsum(rate[:-1], axis=0)])
+        offset = np.zeros((1, self.nc)) if sunk is None else np.reshape(sunk, (1, self.nc))
+        mocap[:, self.road_mocap, 2] = offset - dt * np.concatenate([np.zeros((1, self.nc)),
+                                                                     np.cumsum(rate[:-1], axis=0)])
         return force, mocap.reshape(s.shape[0], -1)
 
     def contact_start(self, road_height: np.ndarray, mocap: np.ndarray, rate: np.ndarray) -> np.ndarray:
@@ -374,6 +381,26 @@ class Plant:
             reason = "MuJoCo reset a bad acceleration" if reset[k] else "the state left the physical range"
             raise SimulationError(f"simulation diverged at t = {time[k]:.6g} s: {reason} (a displacement or velocity "
                                   f"beyond {DIVERGED:g} from equilibrium, or not finite)")
+
+
+RESOLVED_STEP = 0.1
+"""Largest ``|lambda|_max dt`` the step-size guard accepts silently [-]: ``lambda`` the eigenvalues of the twin's
+state matrix (undamped frequencies and real damped poles alike). ``scripts/step_size_survey.py`` (its defaults, and
+``--height 0.001 --seed 1``) runs random 1/8 and quarter cars within :mod:`vv_mujoco.bounds` on a cosine bump
+against the same run at ``dt/8``: above 0.1, 42 of 42 sets (5 cm bump) and 26 of 29 (1 mm bump) were off by more
+than 2 % of a peak, up to divergence; the presets sit at 0.04-0.07 at the environments' 1 ms step. The guard is
+necessary, not sufficient: at or below 0.1, 6 of 28 and 8 of 46 sets were off by more than 2 % too (worst 48 % and
+10 %)."""
+
+
+def _warn_unresolved(twin: LinearModel, timestep: float) -> None:
+    """Warn when ``timestep`` does not resolve the twin's fastest mode (:data:`RESOLVED_STEP`)."""
+    fastest = float(np.abs(twin.eigenvalues()).max())
+    if fastest * timestep > RESOLVED_STEP:
+        warnings.warn(f"timestep = {timestep:.3g} s does not resolve the vehicle's fastest mode: |lambda| = "
+                      f"{fastest:.4g} 1/s (the twin's eigenvalues), |lambda| dt = {fastest * timestep:.3g} > "
+                      f"{RESOLVED_STEP} (vv_mujoco.plant.RESOLVED_STEP); results may be off by far more than the "
+                      f"README's bars: use timestep <= {RESOLVED_STEP / fastest:.3g} s", RuntimeWarning, stacklevel=4)
 
 
 def _warn_stiff_laws(corners, timestep: float) -> None:

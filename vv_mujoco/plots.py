@@ -23,11 +23,9 @@ import numpy as np
 
 from .design.absorber import absorber_frf, den_hartog
 from .design.flat_ride import pitch_response
-from .design.invariant import invariant_frequencies
+from .design.invariant import family_magnitude, invariant_frequencies
 from .design.rms import DesignChart, DesignCurve
 from .elements import hysteresis_loop, loop_energy
-from .linear import LinearModel
-from .params import QuarterCar
 
 __all__ = ["plot_hysteresis", "plot_separation_map", "plot_model_check", "plot_design_chart", "plot_invariant_frf",
            "plot_absorber_frf", "plot_flat_ride", "plot_pitch_responses", "plot_flat_ride_study", "save"]
@@ -194,7 +192,7 @@ def plot_invariant_frf(car, output: str = "body_accel", *, factors=(0.0, 0.1, 0.
     output : str
         An output of :func:`~vv_mujoco.design.invariant.invariant_frequencies`.
     factors : sequence of float or None
-        Damping multipliers of ``car.cs``; None draws the locked suspension (``cs = 1e6 x`` nominal).
+        Damping multipliers of ``car.cs``; None draws the locked suspension (``cs -> inf``).
     freqs_hz : array_like, optional
         Frequencies [Hz] (default 0.3-30 Hz).
     ax : matplotlib Axes, optional
@@ -206,10 +204,9 @@ def plot_invariant_frf(car, output: str = "body_accel", *, factors=(0.0, 0.1, 0.
     ax = _axes(ax, (7, 5))
     f = np.geomspace(0.3, 30.0, 2000) if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
     for factor in factors:
-        cs = car.cs * (1e6 if factor is None else factor)
-        lm = LinearModel(QuarterCar(car.ms, car.mu, car.ks, cs, car.kt))
+        cs = np.inf if factor is None else car.cs * factor
         label = "locked" if factor is None else f"{factor:g} x cs"
-        ax.loglog(f, np.abs(lm.frf(f, output)), lw=1.0, label=label)
+        ax.loglog(f, family_magnitude(car, output, f, cs), lw=1.0, label=label)
     points = invariant_frequencies(car, output)
     ax.plot([p.freq_hz for p in points], [p.magnitude for p in points], "ko", ms=7, mfc="none",
             label="invariant points")

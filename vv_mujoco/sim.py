@@ -81,9 +81,11 @@ class Simulator:
     def _nstep(self, duration) -> int:
         return max(1, int(round(positive("duration", duration, "s") / self.timestep)))
 
-    def road_inputs(self, road: RoadInput, nstep: int, offset: float = 0.5, layout=None):
-        """Road height and rate under each corner at the times ``(k + offset) dt``, each (nstep, nc)."""
-        return road.at(layout or self.plant.layout, self.speed, (np.arange(nstep) + offset) * self.timestep)
+    def road_inputs(self, road: RoadInput, nstep: int, offset: float = 0.5, layout=None, first: int = 0):
+        """Road height and rate under each corner at the times ``(k + offset) dt``, ``k = first .. first + nstep -
+        1``, each (nstep, nc)."""
+        k = first + np.arange(nstep)
+        return road.at(layout or self.plant.layout, self.speed, (k + offset) * self.timestep)
 
     def run(self, duration: float, controller=None, *, command=None) -> Trajectory:
         """Simulate ``duration`` seconds from static equilibrium.
@@ -110,29 +112,83 @@ class Simulator:
         ParameterError
             If a controller returns a non-finite force or a command a non-finite current.
         """
+        return self._segment(self._nstep(duration), 0, None, controller, command)
+
+    def stream(self, duration: float, controller=None, *, command=None, chunk: float = 10.0):
+        """Simulate ``duration`` seconds from static equilibrium in chunks, in memory bounded by the chunk.
+
+        The same run as :meth:`run`, cut into consecutive records of ``chunk`` seconds (the last one shorter):
+        each chunk starts from the full physics state the previous one ended in, so the chunks joined are the
+        record :meth:`run` returns (bit for bit with the point tire; in contact mode to about 1e-12 relative, the
+        road surfaces' running heights being summed per chunk and MuJoCo's contact warm start not carried).
+        Memory holds one chunk's road inputs and record whatever the duration;
+        :class:`vv_mujoco.metrics.RideMetricsStream` measures the chunks as they come.
+
+        Parameters
+        ----------
+        duration : float
+            Simulated time [s], > 0.
+        controller, command : callable, optional
+            As in :meth:`run`.
+        chunk : float
+            Simulated time per record [s], > 0 (at least one step).
+
+        Yields
+        ------
+        Trajectory
+            One record per chunk, its ``t`` continuing the previous one's.
+
+        Raises
+        ------
+        SimulationError
+            If the simulation diverges (raised in the chunk where it does).
+        """
         nstep = self._nstep(duration)
-        run = self._inputs(self.plant, self.road, nstep)
+        per_chunk = self._nstep(positive("chunk", chunk, "s"))  # both checked here, not at the first chunk
+        return self._chunks(nstep, per_chunk, controller, command)
+
+    def _chunks(self, nstep: int, per_chunk: int, controller, command):
+        carry = None
+        for first in range(0, nstep, per_chunk):
+            traj, carry = self._segment(min(per_chunk, nstep - first), first, carry, controller, command,
+                                        keep_state=True)
+            yield traj
+
+    def _segment(self, nstep: int, first: int, carry, controller, command, keep_state: bool = False):
+        """Steps ``first .. first + nstep - 1`` of the run, continuing ``carry`` (None: from the run's start); the
+        Trajectory, and with ``keep_state`` also the carry the next part continues from."""
+        run = self._inputs(self.plant, self.road, nstep, first, carry)
         damped = self.tire == "contact" and (self.plant.tire_damping > 0).any()
         if controller is None and not damped and command is None:
             states, sensors = self._rollout([self.plant], [run], 0)
             states, sensors = states[0], sensors[0]
         else:
             states, sensors = self._closed_loop(run, controller, command)
-        return self.plant.trajectory(run["start"], states, sensors, run["z_now"])
+        traj = self.plant.trajectory(run["start"], states, sensors, run["z_now"])
+        if not keep_state:
+            return traj
+        carry = {"start": states[-1].copy(), "rate": run["rate"][-1].copy()}
+        if "sunk" in run:
+            carry["sunk"] = run["sunk"] - self.timestep * run["rate"].sum(axis=0)
+        return traj, carry
 
-    def _inputs(self, plant: Plant, road: RoadInput, nstep: int) -> dict:
-        """Open-loop inputs of a run: road heights and rates (mid-step, and at the start of each step), the control
-        vectors of :class:`Stepper` and the start state (in contact mode with the treads settled on the road)."""
-        z, rate = self.road_inputs(road, nstep, layout=plant.layout)
-        z_now = self.road_inputs(road, nstep, offset=0.0, layout=plant.layout)[0]
+    def _inputs(self, plant: Plant, road: RoadInput, nstep: int, first: int = 0, carry=None) -> dict:
+        """Open-loop inputs of steps ``first .. first + nstep - 1``: road heights and rates (mid-step, and at the
+        start of each step), the control vectors of :class:`Stepper` and the start state: the run's (the
+        equilibrium, in contact mode with the treads settled on the road), or that of ``carry``, the earlier part
+        of the run this one continues (its last state and road rate, and in contact mode the mocap z reached)."""
+        z, rate = self.road_inputs(road, nstep, layout=plant.layout, first=first)
+        z_now = self.road_inputs(road, nstep, offset=0.0, layout=plant.layout, first=first)[0]
         run = {"z": z, "rate": rate, "z_now": z_now, "control": plant.tire_controls(z, rate)}
         if plant.tire == "contact":
-            s = distances(plant.layout, self.speed, np.arange(nstep) * self.timestep)
-            qfrc, mocap = plant.road_controls(s, rate)
+            s = distances(plant.layout, self.speed, (first + np.arange(nstep)) * self.timestep)
+            run["sunk"] = np.zeros(plant.nc) if carry is None else carry["sunk"]
+            qfrc, mocap = plant.road_controls(s, rate, rate_before=None if carry is None else carry["rate"],
+                                              sunk=run["sunk"])
             run["control"] = np.hstack([run["control"], qfrc, mocap])
-            run["start"] = plant.contact_start(z_now[0], mocap[0], rate[0])
+            run["start"] = plant.contact_start(z_now[0], mocap[0], rate[0]) if carry is None else carry["start"]
         else:
-            run["start"] = plant.initial_state
+            run["start"] = plant.initial_state if carry is None else carry["start"]
         return run
 
     def _closed_loop(self, run, controller, command=None):

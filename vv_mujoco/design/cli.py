@@ -104,7 +104,8 @@ def rms_command(args) -> int:
     """RMS optimization (§8.4, §9): the optimal design curve and the optimum at a travel budget."""
     from ..roads import RoadPSD
     from ..plots import plot_design_chart
-    from .rms import design_chart, design_curve, white_velocity_road
+    from .rms import design_chart, design_curve
+    from .white import white_velocity_road
 
     family, k_box, c_box = _family_and_box(args)
     if args.road == "iso":

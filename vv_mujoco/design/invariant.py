@@ -36,10 +36,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import polynomial as poly
 
-from .._checks import ParameterError, one_of
+from .._checks import ParameterError, array, nonnegative, one_of
 from ..params import QuarterCar
 
-__all__ = ["INVARIANT_OUTPUTS", "InvariantPoint", "natural_frequencies", "invariant_frequencies"]
+__all__ = ["INVARIANT_OUTPUTS", "InvariantPoint", "natural_frequencies", "invariant_frequencies", "family_magnitude"]
 
 INVARIANT_OUTPUTS = ("body_disp", "body_accel", "wheel_disp", "wheel_accel", "suspension_travel", "tire_deflection",
                      "tire_force")
@@ -119,6 +119,39 @@ def _polynomials(car, output):
         "tire_force": (kt * poly.polysub(P, np.array([kt * ks, -kt * ms])), np.array([0.0, -kt * (ms + mu)])),
     }[base]
     return N[0], N[1], P, R, (2 if output.endswith("_accel") else 0)
+
+
+def family_magnitude(car, output: str, freqs_hz, cs: float) -> np.ndarray:
+    """``|H|`` of ``output`` at suspension damping ``cs`` from the bilinear form of the module docstring.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The quarter car (its own ``cs`` is replaced); the tire must be undamped (``ct = 0``).
+    output : str
+        One of :data:`INVARIANT_OUTPUTS`.
+    freqs_hz : array_like
+        Frequencies [Hz], > 0.
+    cs : float
+        Suspension damping [N s/m], >= 0; ``math.inf`` gives the locked suspension ``|N1/R|`` exactly (no finite
+        damping of a valid :class:`~vv_mujoco.QuarterCar` reaches it).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``|H|`` in the output's unit per metre of road, one per frequency.
+    """
+    car = _check_car(car)
+    output = one_of("output", output, set(INVARIANT_OUTPUTS))
+    if car.ct > 0:
+        raise ParameterError(f"the bilinear damping family needs an undamped tire (ct = 0 N s/m), got ct = {car.ct!r}")
+    cs = np.inf if cs == np.inf else nonnegative("cs", cs, "N s/m")
+    w = 2 * np.pi * array("freqs_hz", freqs_hz, "Hz", ndims=(1,), low=0.0, strict=True, nonempty=True)
+    n0, n1, P, R, power = (poly.polyval(w * w, c) if isinstance(c, np.ndarray) else c
+                           for c in _polynomials(car, output))
+    if np.isinf(cs):
+        return np.abs(n1 / R) * w**power
+    return np.abs((n0 + 1j * w * cs * n1) / (P + 1j * w * cs * R)) * w**power
 
 
 def invariant_frequencies(car, output: str = "body_accel") -> list[InvariantPoint]:

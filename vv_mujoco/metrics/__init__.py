@@ -14,6 +14,8 @@ travel [m], forces [N], power [W], energy [J].
 * :mod:`~vv_mujoco.metrics.vehicle`: :func:`travel_rms`, :func:`travel_use`, :func:`bump_stop_engagements`,
   :func:`dynamic_tire_load`, :func:`separation_fraction`, :func:`actuator_power`, :func:`mean_power`,
   :func:`actuator_energy`, and the one-call summary :func:`ride_metrics` of a :class:`~vv_mujoco.sim.Trajectory`.
+* :mod:`~vv_mujoco.metrics.stream`: :class:`RideMetricsStream`, the sample-mean metrics of a run that arrives in
+  chunks (:meth:`vv_mujoco.Simulator.stream`), in memory of one chunk.
 
 References
 ----------
@@ -25,11 +27,13 @@ from .comfort import (COMFORT_MULTIPLIERS, COMFORT_REACTIONS, HEALTH_MULTIPLIERS
                       comfort_reactions, crest_factor, mtvv, running_rms, vdv)
 from .vehicle import (METRIC_UNITS, actuator_energy, actuator_power, bump_stop_engagements, dynamic_tire_load,
                       mean_power, metric_unit, ride_metrics, separation_fraction, travel_rms, travel_use)
+from .stream import RideMetricsStream
 from .weighting import (MIN_FILTER_FS, WEIGHTINGS, Weighting, weighted, weighting_magnitude, weighting_response,
                         weighting_sos)
 
 __all__ = [
     "METRIC_UNITS",
+    "RideMetricsStream",
     "metric_unit",
     "COMFORT_MULTIPLIERS",
     "COMFORT_REACTIONS",

@@ -255,7 +255,7 @@ def _trajectory_rate(time: np.ndarray) -> float:
     return 1.0 / dt
 
 
-def _corner_labels(corners, nc: int) -> list[str]:
+def corner_labels(corners, nc: int) -> list[str]:
     """The corner names for the metric keys (:func:`~vv_mujoco.params.element`); their indices when names are
     missing or repeated, and ``""`` (no suffix) for a single unnamed corner."""
     names = [str(c) for c in corners] if corners is not None else []
@@ -359,7 +359,7 @@ def ride_metrics(trajectory, *, travel_limit=None, compression_limit=None, rebou
         per_corner[f"actuator_power_{part}"] = mean_power(force, rate, part=part)
     per_corner["actuator_energy_positive"] = actuator_energy(force, rate, fs, part="positive")
 
-    labels = _corner_labels(getattr(trajectory, "corners", None), shape[1])
+    labels = corner_labels(getattr(trajectory, "corners", None), shape[1])
     for key, values in per_corner.items():
         for j, label in enumerate(labels):
             out[element(key, label)] = float(values[j])

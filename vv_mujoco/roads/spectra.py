@@ -21,11 +21,13 @@ from types import MappingProxyType
 import numpy as np
 import scipy.special
 
-from .._checks import ParameterError, array, in_range, one_of, positive
+from .._checks import ParameterError, array, bounded, in_range, is_number, one_of, positive, shown
+from ..bounds import MAX_ROAD_PSD, MAX_WAVINESS, SPATIAL_FREQUENCY_RANGE
 from ._common import assign, scalar_like
 from .profiles import Profile
 
-__all__ = ["ISO8608_BAND", "ISO8608_CLASSES", "ISO8608_N0", "RoadPSD", "coherence_model", "track_ratio"]
+__all__ = ["ISO8608_BAND", "ISO8608_CLASSES", "ISO8608_N0", "RoadPSD", "coherence_model", "spatial_frequency",
+           "track_ratio"]
 
 ISO8608_CLASSES: Mapping[str, float] = MappingProxyType(
     {letter: 16e-6 * 4.0**k for k, letter in enumerate("ABCDEFGH")}
@@ -45,6 +47,14 @@ ISO8608_N0: float = 0.1
 
 _TRACK_CHOICES = ("identical", "independent")
 _RHO = "(cross-spectral ratio rho, dimensionless)"
+
+
+def spatial_frequency(name: str, value) -> float:
+    """Return ``value`` as a spatial frequency [cycle/m]; raise unless it is within
+    :data:`vv_mujoco.bounds.SPATIAL_FREQUENCY_RANGE`."""
+    low, high = SPATIAL_FREQUENCY_RANGE
+    return bounded(name, value, "cycle/m", high, low=low, what="a spatial frequency",
+                   source="vv_mujoco.bounds.SPATIAL_FREQUENCY_RANGE")
 
 
 def _rng(seed) -> np.random.Generator:
@@ -152,14 +162,14 @@ class RoadPSD:
     def __post_init__(self):
         assign(
             self,
-            gd_n0=positive("gd_n0", self.gd_n0, "m^3"),
-            w=positive("w", self.w, "(dimensionless)"),
-            n0=positive("n0", self.n0, "cycle/m"),
+            gd_n0=bounded("gd_n0", self.gd_n0, "m^3", MAX_ROAD_PSD),
+            w=bounded("w", self.w, "(dimensionless)", MAX_WAVINESS),
+            n0=spatial_frequency("n0", self.n0),
         )
         if self.n_min is not None:
-            assign(self, n_min=positive("n_min", self.n_min, "cycle/m"))
+            assign(self, n_min=spatial_frequency("n_min", self.n_min))
         if self.n_max is not None:
-            assign(self, n_max=positive("n_max", self.n_max, "cycle/m"))
+            assign(self, n_max=spatial_frequency("n_max", self.n_max))
         if self.n_min is not None and self.n_max is not None and self.n_max <= self.n_min:
             raise ParameterError(f"n_max must be > n_min = {self.n_min} cycle/m, got {self.n_max!r}")
 
@@ -312,8 +322,8 @@ class RoadPSD:
 
     def _band_amplitudes(self, n, length, dx, n_min, n_max) -> np.ndarray:
         """Return the harmonic amplitudes sqrt(2 Gd(n_i) dn) [m], zero outside the synthesis band."""
-        low = positive("n_min", n_min, "cycle/m") if n_min is not None else self.n_min
-        high = positive("n_max", n_max, "cycle/m") if n_max is not None else self.n_max
+        low = spatial_frequency("n_min", n_min) if n_min is not None else self.n_min
+        high = spatial_frequency("n_max", n_max) if n_max is not None else self.n_max
         low = 1.0 / length if low is None else low
         high = 0.5 / dx if high is None else high
         if high <= low:
@@ -348,7 +358,7 @@ def track_ratio(tracks, n) -> np.ndarray | None:
     """
     if tracks is None:
         return None
-    n = np.asarray(n, dtype=float)
+    n = array("n", n, "cycle/m")
     if isinstance(tracks, str):
         return np.full_like(n, 1.0 if one_of("tracks", tracks, _TRACK_CHOICES) == "identical" else 0.0)
     if callable(tracks):
@@ -360,9 +370,10 @@ def track_ratio(tracks, n) -> np.ndarray | None:
         if bad.size:
             in_range(f"tracks(n) at n = {n[bad[0]]} cycle/m", float(rho[bad[0]]), 0.0, 1.0, _RHO)
         return rho
-    if isinstance(tracks, bool) or not isinstance(tracks, (int, float, np.integer, np.floating)):
+    if not is_number(tracks):
         raise ParameterError(
-            f"tracks must be None, 'identical', 'independent', a number in [0, 1] or a callable rho(n), got {tracks!r}"
+            f"tracks must be None, 'identical', 'independent', a number in [0, 1] or a callable rho(n), "
+            f"got {shown(tracks)}"
         )
     return np.full_like(n, in_range("tracks", tracks, 0.0, 1.0, _RHO))
 
