@@ -446,3 +446,23 @@ def test_env_class_rejects_a_bad_render_mode_and_reset_options():
     env = SuspensionEnv("quarter_car_active")
     with pytest.raises(vv.ParameterError, match="reset options"):
         env.reset(options={"sped": 3})
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_out_of_range_reset_options_and_commands_are_refused_on_every_id(env_id):
+    """Asserts, on every registered id, that a speed beyond the spec's range (1e6 m/s, which would allocate
+    gigabytes of road), a negative speed, an unknown ISO class and an unknown option raise ParameterError naming
+    the option and its range, that a non-finite step_command is refused, and that the env then still resets and
+    steps (unwrapped: gymnasium's own checker wrapper does not recover from a refused first reset)."""
+    env = gym.make(env_id).unwrapped
+    for options, match in (({"speed": 1e6}, r"options\['speed'\] must be a number in \(0, \d+\] m/s"),
+                           ({"speed": -1.0}, r"options\['speed'\]"), ({"road_class": "Z"}, r"ISO 8608 class"),
+                           ({"bogus": 1}, r"reset options must be among")):
+        with pytest.raises(vv.ParameterError, match=match):
+            env.reset(seed=0, options=options)
+    env.reset(seed=0)
+    with pytest.raises(vv.ParameterError, match="finite"):
+        env.step_command(np.full(env.action_space.shape, np.nan))
+    obs, reward, *_ = env.step(np.zeros(env.action_space.shape, np.float32))
+    assert np.isfinite(obs).all() and np.isfinite(reward)
+    env.close()

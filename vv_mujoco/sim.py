@@ -335,7 +335,9 @@ class Simulator:
 
 def _finite_forces(forces, nc: int, time: float) -> np.ndarray:
     """A controller's forces [N] as (nc,) float, refused (naming the time) unless finite."""
-    u = np.broadcast_to(np.asarray(forces, dtype=float), (nc,))
+    u = np.asarray(forces, dtype=float)
+    if u.shape != (nc,):  # a scalar or one value for every corner (broadcast_to costs microseconds per step)
+        u = np.broadcast_to(u, (nc,))
     if not np.isfinite(u).all():
         raise ParameterError(f"the controller returned non-finite forces {u} N at t = {time:.6g} s (MuJoCo would "
                              "zero every control, the road input included)")

@@ -282,7 +282,8 @@ class SuspensionEnv(gym.Env):
         Returns:
             As :meth:`step`.
         """
-        u = check_action(np.broadcast_to(np.asarray(command, dtype=float), (self.nc,)), (self.nc,))
+        u = np.asarray(command, dtype=float)
+        u = check_action(u if u.shape == (self.nc,) else np.broadcast_to(u, (self.nc,)), (self.nc,))
         return self._advance(self.cars.controls_of(u[None]))
 
     def _advance(self, controls):

@@ -281,7 +281,10 @@ class RoadPSD:
             ``rho(n) * left + sqrt(1 - rho(n)^2) * independent``, so ``S_RR = S_LL`` and the cross-spectrum is real,
             ``S_LR(n) = rho(n) Gd(n)``. ``rho`` is this cross-spectral ratio (the ordinary coherence is
             ``rho^2``): "identical" is rho = 1, "independent" rho = 0, a float is a constant rho in [0, 1], a
-            callable ``rho(n)`` maps spatial frequency [cycle/m] to [0, 1] (e.g. :func:`coherence_model`).
+            callable ``rho(n)`` maps spatial frequency [cycle/m] to [0, 1] (e.g. :func:`coherence_model`). A
+            constant rho < 1 keeps the longest waves partly independent too, so on long records the two tracks
+            drift apart (0.62 m at x = 0 in a 72 km class C pair, rho = 0.5, seed 0); :func:`coherence_model`, which
+            tends to 1 at long wavelengths, is the physical choice for two wheel tracks.
             The left track does not depend on ``tracks``.
         n_min, n_max : float, optional
             Band [cycle/m] overriding the PSD's own limits (the power law is used inside it).
