@@ -20,10 +20,10 @@ import scipy.linalg
 
 from . import response
 from ._checks import ParameterError, array, one_of, positive, shown
-from .bounds import MAX_DAMPED_SPREAD, MAX_FREQUENCY, MAX_STATIC_DEFLECTION, RATIO_LIMIT
 from .params import GRAVITY, Layout, element
 from .response import RoadSystem
 from .roads import Profile
+from .twin_bounds import check_twin
 
 __all__ = ["LinearModel", "Mode", "StateSpace"]
 
@@ -121,79 +121,7 @@ class LinearModel:
         self.vehicle = vehicle
         self.layout: Layout = layout()
         self._assemble()
-        self._check_spectrum()
-        self._check_statics()
-
-    def _check_spectrum(self) -> None:
-        """The eigenvalue bounds of :mod:`vv_mujoco.bounds`: undamped natural frequencies positive, at most
-        MAX_FREQUENCY and within a spread of RATIO_LIMIT; damped eigenvalue magnitudes within MAX_DAMPED_SPREAD."""
-        with np.errstate(all="ignore"):
-            omega2 = scipy.linalg.eigvalsh(self.K, self.M)
-            lam = np.abs(np.linalg.eigvals(self._first_order()[0]))
-        if not (np.all(np.isfinite(omega2)) and omega2.min() > 0.0):
-            raise ParameterError(f"the stiffness matrix K of this {type(self.vehicle).__name__} is singular in float64 "
-                                 f"(natural frequencies^2 {omega2.min():.3g} to {omega2.max():.3g} rad^2/s^2); "
-                                 "see vv_mujoco.bounds for the ranges that keep it computable")
-        freqs = np.sqrt(omega2) / (2 * np.pi)
-        fields = ", ".join(f"{k} = {v:.6g}" for k, v in self._scalar_fields())
-        if freqs.max() > MAX_FREQUENCY:
-            raise ParameterError(f"the highest natural frequency must be <= {MAX_FREQUENCY:g} Hz (vv_mujoco.bounds."
-                                 f"MAX_FREQUENCY), got {freqs.max():.4g} Hz for {fields}")
-        spread = freqs.max() / freqs.min()
-        if spread > RATIO_LIMIT:
-            raise ParameterError(f"the natural frequencies must span at most a ratio of {RATIO_LIMIT:g} "
-                                 f"(dimensionless, vv_mujoco.bounds.RATIO_LIMIT), got {freqs.min():.4g} to "
-                                 f"{freqs.max():.4g} Hz (a ratio of {spread:.3g}) for {fields}")
-        if lam.min() <= 0.0 or lam.max() / lam.min() > MAX_DAMPED_SPREAD:
-            raise ParameterError(f"the damped eigenvalue magnitudes must span at most a ratio of "
-                                 f"{MAX_DAMPED_SPREAD:g} (dimensionless, vv_mujoco.bounds.MAX_DAMPED_SPREAD), got "
-                                 f"{lam.min():.4g} to {lam.max():.4g} rad/s for {fields}")
-
-    def _scalar_fields(self, corner: str | None = None):
-        """``(name, value)`` of the vehicle's numeric fields for the messages: the top-level ones, and those of every
-        corner (or of the corner whose field is ``corner``), as ``front_left.kt``."""
-        out = []
-        for name, value in vars(self.vehicle).items():
-            if isinstance(value, float):
-                out.append((name, value))
-            elif hasattr(value, "kt") and corner in (None, name):
-                out += [(f"{name}.{k}", v) for k, v in vars(value).items() if isinstance(v, float)]
-        return out
-
-    def _corner_fields(self) -> list[str]:
-        """The vehicle field of each layout corner, in layout order (``""`` for a vehicle whose corner fields are its
-        own, the quarter and 1/8 cars)."""
-        fields = [name for name, value in vars(self.vehicle).items() if hasattr(value, "kt")]
-        return fields if len(fields) == len(self.layout.corners) else [""] * len(self.layout.corners)
-
-    def _check_statics(self) -> None:
-        """Every tire presses on the road at rest, with at least 1/RATIO_LIMIT of the mean corner load; every static
-        deflection is at most MAX_STATIC_DEFLECTION; bump stops lie outside static equilibrium (the rebound limit
-        within the spring's static compression)."""
-        loads = self.static_loads()
-        weight = self.layout.total_mass * GRAVITY
-        mean = weight / len(self.layout.corners)
-        for c, field in zip(self.layout.corners, self._corner_fields()):
-            where = f"{field}: " if field else ""
-            fields = ", ".join(f"{k} = {v:.6g}" for k, v in self._scalar_fields(field or None))
-            tire = loads[element("tire", c.name)]
-            if not tire >= mean / RATIO_LIMIT:
-                raise ParameterError(f"{where}the static tire load must be >= {1 / RATIO_LIMIT:g} of the mean corner "
-                                     f"load {mean:.6g} N (a tire cannot pull: vv_mujoco.bounds), got {tire:.6g} N "
-                                     f"for {fields}")
-            deflections = [("tire", "kt", tire / c.kt)]
-            if c.has_wheel:
-                deflections.append(("spring", "ks", loads[element("spring", c.name)] / c.ks))
-            for kind, stiffness, value in deflections:
-                if not abs(value) <= MAX_STATIC_DEFLECTION:
-                    raise ParameterError(f"{where}the static {kind} deflection (load / {field + '.' if field else ''}"
-                                         f"{stiffness}) must be at most {MAX_STATIC_DEFLECTION:g} m (vv_mujoco.bounds."
-                                         f"MAX_STATIC_DEFLECTION), got {value:.6g} m for {fields}")
-            if c.stops is not None:
-                try:
-                    c.stops.check(c.ks, loads[element("spring", c.name)] / c.ks)
-                except ParameterError as error:
-                    raise ParameterError(f"{where.replace(': ', '.stops: ') if field else ''}{error}") from None
+        check_twin(self)
 
     # ----------------------------------------------------------------------------------------------- assembly
     def _assemble(self) -> None:
@@ -308,7 +236,7 @@ class LinearModel:
         return q @ o.cq + qd @ o.cv + qdd @ o.ca + road @ o.dr + road_rate @ o.dv
 
     # ---------------------------------------------------------------------------------------- state space
-    def _first_order(self) -> tuple[np.ndarray, np.ndarray]:
+    def first_order(self) -> tuple[np.ndarray, np.ndarray]:
         """The state matrix ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` on ``[q, q']`` and ``M^-1`` (the only place A is
         built)."""
         nq = self.M.shape[0]
@@ -317,7 +245,7 @@ class LinearModel:
 
     def state_space(self) -> StateSpace:
         """The model in state-space form (see :class:`StateSpace` for the input and output order)."""
-        A, Minv = self._first_order()
+        A, Minv = self.first_order()
         rate = self._has_road_rate
         names = self.layout.corner_names
         inputs = [element("road", c) for c in names]
@@ -358,7 +286,7 @@ class LinearModel:
             Output names (default all :attr:`outputs`).
         """
         names = self.outputs if outputs is None else self._check_outputs(outputs)
-        A, Minv = self._first_order()
+        A, Minv = self.first_order()
         nq, nc = self.M.shape[0], len(self.layout.corners)
         G = self.static_shape()
         rows = [self._eliminated(name) for name in names]

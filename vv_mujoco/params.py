@@ -17,12 +17,9 @@ Sign convention (used everywhere in vv_mujoco)
 Validation
 ----------
 Every field follows the scalar rule of :mod:`vv_mujoco._checks` (Python or numpy ints and floats; bools, strings,
-None and containers are refused) and its own range. Every vehicle is then checked as a whole against
-:mod:`vv_mujoco.bounds`: masses and lengths within their windows, ratios of like quantities (unsprung over sprung
-mass per corner, tire over spring stiffness, dynamic indices, ...) within 1e4, static deflections within 10 m,
-damping ratios within 50, natural frequencies within 10 kHz and a spread of 1e4, and positive static tire loads.
-A refusal is a :class:`~vv_mujoco.ParameterError` naming the fields, the allowed range and the unit, e.g.
-``"kt / ks must be in [0.0001, 10000] (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), got 5e-17: ..."``.
+None and containers are refused) and its own range; every vehicle is then checked as a whole against the bounds of
+:mod:`vv_mujoco.bounds` (here, and on its assembled twin in :mod:`vv_mujoco.twin_bounds`). A refusal is a
+:class:`~vv_mujoco.ParameterError` naming the fields, the allowed range and the unit.
 """
 
 from __future__ import annotations
@@ -101,17 +98,12 @@ def _length(name: str, value, unit: str = "m") -> float:
     return bounded(name, value, unit, high, low=low, what="a distance", source="vv_mujoco.bounds.LENGTH_RANGE")
 
 
-def _ratio(label: str, value: float, detail: str) -> None:
-    """Raise unless the like-quantity ratio ``value`` lies in [1/RATIO_LIMIT, RATIO_LIMIT]."""
-    if not 1.0 / RATIO_LIMIT <= value <= RATIO_LIMIT:
-        raise ParameterError(f"{label} must be in {_RATIO_RANGE} (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), "
-                             f"got {value:.3g}: {detail}")
-
-
-def _at_most(label: str, value: float, limit: float, detail: str) -> None:
-    """Raise unless the like-quantity ratio ``value`` is at most ``limit``."""
-    if not value <= limit:
-        raise ParameterError(f"{label} must be <= {limit:g} (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), "
+def _ratio(label: str, value: float, detail: str, *, upper_only: bool = False) -> None:
+    """Raise unless the like-quantity ratio ``value`` lies in [1/RATIO_LIMIT, RATIO_LIMIT] (``upper_only``: is at
+    most RATIO_LIMIT)."""
+    if not (0.0 if upper_only else 1.0 / RATIO_LIMIT) <= value <= RATIO_LIMIT:
+        rule = f"<= {RATIO_LIMIT:g}" if upper_only else f"in {_RATIO_RANGE}"
+        raise ParameterError(f"{label} must be {rule} (dimensionless, vv_mujoco.bounds.RATIO_LIMIT), "
                              f"got {value:.3g}: {detail}")
 
 
@@ -162,9 +154,9 @@ def _check_corner_load(prefix: str, corner: "Corner", share: float, how: str) ->
                        f"{oscillator}")
     cubics = [(f"{p}ks3", c.ks3)] + ([(f"{p}stops.k3", c.stops.k3)] if c.stops is not None else [])
     for name, k3 in cubics:
-        _at_most(f"the cubic over the linear spring force at the static sag, {name} sag^2 / {p}ks",
-                 k3 * sag**2 / c.ks, RATIO_LIMIT, f"{name} = {k3:.6g} N/m^3, sag = {sag:.6g} m, "
-                 f"{p}ks = {c.ks:.6g} N/m")
+        _ratio(f"the cubic over the linear spring force at the static sag, {name} sag^2 / {p}ks",
+               k3 * sag**2 / c.ks, f"{name} = {k3:.6g} N/m^3, sag = {sag:.6g} m, {p}ks = {c.ks:.6g} N/m",
+               upper_only=True)
 
 
 def _check_twin(vehicle) -> None:
@@ -447,9 +439,9 @@ def _check_bar(obj, name: str, left: "Corner", right: "Corner", track: float, co
     k_roll = getattr(obj, name)
     if k_roll > 0.0:
         spring = min(left.ks, right.ks)
-        _at_most(f"{name} / (track^2 min(ks)) (the bar against the springs it couples)", k_roll / track**2 / spring,
-                 RATIO_LIMIT, f"{name} = {k_roll:.6g} N m/rad, track = {track:.6g} m, the softer spring of "
-                 f"{corners} {spring:.6g} N/m")
+        _ratio(f"{name} / (track^2 min(ks)) (the bar against the springs it couples)", k_roll / track**2 / spring,
+               f"{name} = {k_roll:.6g} N m/rad, track = {track:.6g} m, the softer spring of {corners} "
+               f"{spring:.6g} N/m", upper_only=True)
 
 
 @dataclass(frozen=True)
