@@ -133,10 +133,11 @@ class Simulator:
         chunk : float
             Simulated time per record [s], > 0 (at least one step).
 
-        Yields
-        ------
-        Trajectory
-            One record per chunk, its ``t`` continuing the previous one's.
+        Returns
+        -------
+        iterator of Trajectory
+            One record per chunk, each ``t`` continuing the previous one's; the chunks are simulated as the
+            iterator is advanced (``duration`` and ``chunk`` are checked at the call).
 
         Raises
         ------
