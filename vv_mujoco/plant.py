@@ -30,7 +30,7 @@ from .mjcf import MEASUREMENT_SENSORS, MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, b
 from .params import GRAVITY, element
 from .trajectory import Trajectory
 
-__all__ = ["Plant", "Stepper", "VehicleState", "SimulationError", "STATE", "DIVERGED"]
+__all__ = ["Plant", "Stepper", "VehicleState", "SimulationError", "STATE", "DIVERGED", "RESOLVED_STEP"]
 
 STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 """The state a plant's records hold: time, qpos, qvel, act, warmstart, ... (``mj_stateSize`` values)."""
