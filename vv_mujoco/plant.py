@@ -400,7 +400,8 @@ def _warn_unresolved(twin: LinearModel, timestep: float) -> None:
         warnings.warn(f"timestep = {timestep:.3g} s does not resolve the vehicle's fastest mode: |lambda| = "
                       f"{fastest:.4g} 1/s (the twin's eigenvalues), |lambda| dt = {fastest * timestep:.3g} > "
                       f"{RESOLVED_STEP} (vv_mujoco.plant.RESOLVED_STEP); results may be off by far more than the "
-                      f"README's bars: use timestep <= {RESOLVED_STEP / fastest:.3g} s", RuntimeWarning, stacklevel=4)
+                      f"validation bars: use timestep <= {0.99 * RESOLVED_STEP / fastest:.3g} s (1 % below the "
+                      "limit, so the rounded value is within it)", RuntimeWarning, stacklevel=4)
 
 
 def _warn_stiff_laws(corners, timestep: float) -> None:
