@@ -224,7 +224,8 @@ def test_comfort_reward_is_the_episode_a_w_of_the_metrics():
         C, D = np.hstack([b0 * C, Cs]), b0 * D
     gramian = scipy.linalg.solve_discrete_lyapunov(A, B @ B.T)
     x = final.ravel()
-    assert float(state @ state) == pytest.approx(float(x @ np.linalg.solve(gramian, x)), rel=1e-5)
+    # the observation is float32 (relative rounding 6e-8 per entry; 1e-7 measured on the squared norm)
+    assert float(state @ state) == pytest.approx(float(x @ np.linalg.solve(gramian, x)), rel=1e-6)
 
 
 @pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/QuarterCarSemiActive-v0"])

@@ -36,8 +36,8 @@ import numpy as np
 import scipy.integrate
 import scipy.linalg
 
-from ._checks import ParameterError, one_of, shown
-from .roads import RoadPSD, track_ratio
+from ._checks import ParameterError, one_of
+from .roads import check_psd, track_ratio
 
 __all__ = ["RoadSystem", "delays", "input_cross_spectrum", "lyapunov_valid", "mean_squares", "METHODS", "ZETA_FLOOR",
            "LYAPUNOV_CONDITION", "lyapunov_condition"]
@@ -182,8 +182,7 @@ def mean_squares(system: RoadSystem, road, layout, speed: float, *, tracks="iden
         a direct feed of the white road rate, or a low-frequency drift, on a road without band limits).
     """
     method = one_of("method", method, set(METHODS))
-    if not isinstance(road, RoadPSD):
-        raise ParameterError(f"road must be a vv_mujoco.RoadPSD (e.g. RoadPSD.iso8608('C')), got {shown(road)}")
+    check_psd(road)
     _check_damped(system)
     valid = lyapunov_valid(road, layout, speed, tracks)
     if method == "lyapunov" and not valid:

@@ -112,7 +112,7 @@ class Simulator:
         ParameterError
             If a controller returns a non-finite force or a command a non-finite current.
         """
-        return self._segment(self._nstep(duration), 0, None, controller, command)
+        return self._segment(self._nstep(duration), 0, None, controller, command)[0]
 
     def stream(self, duration: float, controller=None, *, command=None, chunk: float = 10.0):
         """Simulate ``duration`` seconds from static equilibrium in chunks, in memory bounded by the chunk.
@@ -151,13 +151,12 @@ class Simulator:
     def _chunks(self, nstep: int, per_chunk: int, controller, command):
         carry = None
         for first in range(0, nstep, per_chunk):
-            traj, carry = self._segment(min(per_chunk, nstep - first), first, carry, controller, command,
-                                        keep_state=True)
+            traj, carry = self._segment(min(per_chunk, nstep - first), first, carry, controller, command)
             yield traj
 
-    def _segment(self, nstep: int, first: int, carry, controller, command, keep_state: bool = False):
-        """Steps ``first .. first + nstep - 1`` of the run, continuing ``carry`` (None: from the run's start); the
-        Trajectory, and with ``keep_state`` also the carry the next part continues from."""
+    def _segment(self, nstep: int, first: int, carry, controller, command):
+        """Steps ``first .. first + nstep - 1`` of the run, continuing ``carry`` (None: from the run's start): the
+        Trajectory, and the carry the next part continues from."""
         run = self._inputs(self.plant, self.road, nstep, first, carry)
         damped = self.tire == "contact" and (self.plant.tire_damping > 0).any()
         if controller is None and not damped and command is None:
@@ -166,8 +165,6 @@ class Simulator:
         else:
             states, sensors = self._closed_loop(run, controller, command)
         traj = self.plant.trajectory(run["start"], states, sensors, run["z_now"])
-        if not keep_state:
-            return traj
         carry = {"start": states[-1].copy(), "rate": run["rate"][-1].copy()}
         if "sunk" in run:
             carry["sunk"] = run["sunk"] - self.timestep * run["rate"].sum(axis=0)

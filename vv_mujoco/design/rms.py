@@ -55,9 +55,9 @@ import scipy.integrate
 import scipy.interpolate
 
 from .._checks import ParameterError, interval, one_of, positive
-from ..roads import RoadPSD
+from ..roads import RoadPSD, check_psd
 from .families import QuarterCarFamily, check_family
-from .white import (ACCEL, TRAVEL, check_road, one_eighth_white_travel_variance, quarter_car_white_variances,
+from .white import (ACCEL, TRAVEL, one_eighth_white_travel_variance, quarter_car_white_variances,
                     white_velocity_intensity)
 
 __all__ = [
@@ -115,7 +115,7 @@ def rms(family, spring, damping, road: RoadPSD, speed: float, *, outputs=(ACCEL,
         ``n_max``, an undamped design).
     """
     family = check_family(family)
-    road = check_road(road)
+    road = check_psd(road)
     speed = positive("speed", speed, "m/s")
     method = one_of("method", method, {"auto", "spectral", "closed_form"})
     outputs = tuple(one_of("output", o, set(family.outputs)) for o in outputs)
@@ -390,7 +390,7 @@ def design_curve(family, road: RoadPSD, speed: float, spring_bounds, damping_bou
     Jazar & Marzbani (2024), §8.4 and §9.
     """
     family = check_family(family)
-    road = check_road(road)
+    road = check_psd(road)
     speed = positive("speed", speed, "m/s")
     k_lo, k_hi = interval(family.spring_name, spring_bounds, family.spring_unit)
     c_lo, c_hi = interval(family.damping_name, damping_bounds, family.damping_unit)

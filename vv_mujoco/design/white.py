@@ -16,21 +16,14 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import ParameterError, positive
-from ..roads import RoadPSD
+from ..roads import RoadPSD, check_psd
 from .families import OneEighthFamily, QuarterCarFamily
 
-__all__ = ["ACCEL", "TRAVEL", "check_road", "white_velocity_intensity", "white_velocity_road",
+__all__ = ["ACCEL", "TRAVEL", "white_velocity_intensity", "white_velocity_road",
            "quarter_car_white_variances", "one_eighth_white_travel_variance"]
 
 ACCEL = "body_accel"
 TRAVEL = "suspension_travel"
-
-
-def check_road(road) -> RoadPSD:
-    """Return ``road``; raise unless it is a :class:`~vv_mujoco.RoadPSD`."""
-    if not isinstance(road, RoadPSD):
-        raise ParameterError(f"road must be a vv_mujoco.RoadPSD, got {type(road).__name__}")
-    return road
 
 
 def white_velocity_intensity(road: RoadPSD, speed: float) -> float:
@@ -52,7 +45,7 @@ def white_velocity_intensity(road: RoadPSD, speed: float) -> float:
     ISO 8608:2016 (w = 2); Jazar & Marzbani (2024), §8.4.
     """
     speed = positive("speed", speed, "m/s")
-    check_road(road)
+    check_psd(road)
     if road.w != 2.0:
         raise ParameterError(f"the road velocity is white only for waviness w = 2, got w = {road.w!r}")
     return 2.0 * np.pi**2 * road.n0**2 * road.gd_n0 * speed

@@ -26,13 +26,14 @@ Transportation Research Record 1501, 1-12 and ASTM E1926 (IRI); Kamash & Robson 
 from .analysis import IRI_SPEED, iri, iso8608_class, welch_psd
 from .events import Composite, CosineBump, HalfSineBump, Pothole, Ramp, Sine, SpeedHump, Step, SweptSine, compose
 from .profiles import Profile, envelope, load_profile, sampled, taper
-from .spectra import ISO8608_BAND, ISO8608_CLASSES, RoadPSD, coherence_model, track_ratio
+from .spectra import ISO8608_BAND, ISO8608_CLASSES, RoadPSD, check_psd, coherence_model, track_ratio
 
 __all__ = [
     "ISO8608_BAND",
     "ISO8608_CLASSES",
     "IRI_SPEED",
     "RoadPSD",
+    "check_psd",
     "Profile",
     "CosineBump",
     "HalfSineBump",

@@ -26,8 +26,8 @@ from ..bounds import MAX_ROAD_PSD, MAX_WAVINESS, SPATIAL_FREQUENCY_RANGE
 from ._common import assign, scalar_like
 from .profiles import Profile
 
-__all__ = ["ISO8608_BAND", "ISO8608_CLASSES", "ISO8608_N0", "RoadPSD", "coherence_model", "spatial_frequency",
-           "track_ratio"]
+__all__ = ["ISO8608_BAND", "ISO8608_CLASSES", "ISO8608_N0", "RoadPSD", "check_psd", "coherence_model",
+           "spatial_frequency", "track_ratio"]
 
 ISO8608_CLASSES: Mapping[str, float] = MappingProxyType(
     {letter: 16e-6 * 4.0**k for k, letter in enumerate("ABCDEFGH")}
@@ -340,6 +340,13 @@ class RoadPSD:
         amplitude = np.zeros_like(n)
         amplitude[inside] = np.sqrt(2.0 * self._power_law(n[inside]) / length)
         return amplitude
+
+
+def check_psd(road) -> RoadPSD:
+    """Return ``road``; raise :class:`~vv_mujoco.ParameterError` unless it is a :class:`RoadPSD`."""
+    if not isinstance(road, RoadPSD):
+        raise ParameterError(f"road must be a vv_mujoco.RoadPSD (e.g. RoadPSD.iso8608('C')), got {shown(road)}")
+    return road
 
 
 def track_ratio(tracks, n) -> np.ndarray | None:
