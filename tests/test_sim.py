@@ -2,6 +2,7 @@
 
 import warnings
 
+import gymnasium as gym
 import numpy as np
 import pytest
 import scipy.signal
@@ -118,14 +119,75 @@ def test_a_timestep_that_misses_the_fastest_mode_is_warned_and_the_suggested_one
     assert peak_error(fine) <= 0.01
 
 
-@pytest.mark.parametrize("timestep", [None, 1e-3])
-def test_presets_resolve_their_modes_at_the_default_and_the_environments_step(timestep):
-    """Asserts no preset vehicle warns about its timestep at the default step or at the environments' 1 ms."""
+PRESETS = (vv.presets.one_eighth_car, vv.presets.passenger_quarter_car, vv.presets.bus_quarter_car,
+           vv.presets.jazar_bicycle_car, vv.presets.jazar_half_car, vv.presets.jazar_full_car)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("make", PRESETS, ids=lambda make: make.__name__)
+def test_presets_pass_the_guard_at_their_default_step_and_run_within_2_percent_of_dt_over_8(make):
+    """Asserts a preset at its default timestep passes the step-size guard silently, and that on a 5 cm x 1 m cosine
+    bump at 10 m/s its body displacement, body acceleration, travel and dynamic tire force stay within 2 % of their
+    peaks of the same run at dt/8 (compared at the coarse run's times)."""
+    bump = vv.roads.CosineBump(0.05, 1.0, start=2.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
-        for make in (vv.presets.one_eighth_car, vv.presets.passenger_quarter_car, vv.presets.bus_quarter_car,
-                     vv.presets.jazar_bicycle_car, vv.presets.jazar_half_car, vv.presets.jazar_full_car):
-            vv.Simulator(make(), vv.roads.CosineBump(0.01, 1.0), 10.0, timestep=timestep)
+        sim = vv.Simulator(make(), bump, 10.0)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "a wheel flew", RuntimeWarning)  # the full car's: conservative (FLIGHT_LIMIT)
+        coarse = sim.run(1.5)
+        fine = vv.Simulator(make(), bump, 10.0, timestep=sim.timestep / 8).run(1.5)
+    for name in ("body_disp", "body_accel", "suspension_travel", "tire_force"):
+        x, y = np.asarray(getattr(coarse, name)), np.asarray(getattr(fine, name))[::8]
+        if name == "tire_force":
+            x, y = x - coarse.static_tire_force, y - fine.static_tire_force
+        assert np.abs(x - y).max() <= 0.02 * np.abs(y).max(), name
+
+
+def test_runs_at_the_environments_step_warn_and_the_environments_do_not():
+    """Asserts that at 1 ms, the environments' physics step, a Simulator warns for every preset but the 1/8 car
+    (their |lambda| dt of 0.04-0.07 exceeds RESOLVED_STEP), while an environment's plant of the same vehicle at the
+    same step is silent (COARSE_STEP, the environments' documented guard)."""
+    from vv_mujoco.plant import COARSE_STEP, RESOLVED_STEP, Plant
+
+    for make in PRESETS[1:]:
+        with pytest.warns(RuntimeWarning, match="does not resolve"):
+            vv.Simulator(make(), BUMP, 10.0, timestep=1e-3)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            plant = Plant(make(), timestep=1e-3, resolved_step=COARSE_STEP)
+        assert RESOLVED_STEP < plant.fastest * 1e-3 <= COARSE_STEP
+    for env_id in ("vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            gym.make(env_id).close()
+
+
+def test_a_long_flight_is_warned_after_the_run_and_the_finer_step_it_names_lands_accurately():
+    """Asserts an overdamped quarter car that flies 0.3 s off a 5 cm x 1 m cosine bump at 10 m/s passes the guard
+    before the run (|lambda| dt = 0.014) and warns after it; that the warning is deserved (the dynamic tire force is
+    off the unilateral-tire ``solve_ivp`` reference by more than 2 % of its peak, at the landing); and that at the
+    timestep it names for comparison the run is silent and within 2 %."""
+    from vv_mujoco.plant import RESOLVED_STEP
+    from vv_mujoco.reference import reference_response
+
+    car = vv.QuarterCar(63.8, 63.8, 3430.0, 1900.0, 248e3)
+    bump = vv.roads.CosineBump(0.05, 1.0, start=2.0)
+
+    def tire_error(traj):
+        exact = reference_response(car, bump, 10.0, traj.t).output("tire_force")
+        return np.abs(traj.tire_force[:, 0] - traj.static_tire_force[0] - exact).max() / np.abs(exact).max()
+
+    sim = vv.Simulator(car, bump, 10.0)
+    assert sim.plant.fastest * sim.timestep <= RESOLVED_STEP
+    with pytest.warns(RuntimeWarning, match=r"a wheel flew 0.3\d* s") as record:
+        coarse = sim.run(1.5)
+    assert tire_error(coarse) > 0.02
+    finer = float(str(record[0].message).rsplit("timestep = ", 1)[1].split(" s")[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        fine = vv.Simulator(car, bump, 10.0, timestep=finer).run(1.5)
+    assert tire_error(fine) <= 0.02
 
 
 def test_closed_loop_runs_of_one_simulator_from_two_threads_equal_sequential_runs():

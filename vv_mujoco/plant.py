@@ -30,7 +30,8 @@ from .mjcf import MEASUREMENT_SENSORS, MIN_FORCE_RANGE, ROAD_MASS, TIRE_MODES, b
 from .params import GRAVITY, element
 from .trajectory import Trajectory
 
-__all__ = ["Plant", "Stepper", "VehicleState", "SimulationError", "STATE", "DIVERGED", "RESOLVED_STEP"]
+__all__ = ["Plant", "Stepper", "VehicleState", "SimulationError", "STATE", "DIVERGED", "RESOLVED_STEP", "COARSE_STEP",
+           "FLIGHT_LIMIT"]
 
 STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 """The state a plant's records hold: time, qpos, qvel, act, warmstart, ... (``mj_stateSize`` values)."""
@@ -40,6 +41,29 @@ DIVERGED = 1e3
 
 _SETTLE_STEP = 1e-3  # [m] largest Newton step of a tread settling onto its road
 _RESIDUAL = 1e-10  # equilibrium residual acceleration, relative to gravity
+
+
+RESOLVED_STEP = 0.02
+"""Largest ``|lambda|_max dt`` a run accepts silently [-] (the step-size guard of :class:`Plant`): ``lambda`` the
+eigenvalues of the twin's state matrix (undamped frequencies and real damped poles alike). The integration error of
+these damped models is first order in ``dt``, up to about ``2 |lambda| dt`` of a peak, so a 2 % bar needs
+``|lambda| dt <= 0.02``; a wheel's flight adds :data:`FLIGHT_LIMIT`.
+``python scripts/step_size_survey.py`` gives the counts, for random 1/8 and quarter cars within
+:mod:`vv_mujoco.bounds`, each against the same run at ``dt/8``; the README lists them. The presets sit at 0.005-0.017
+at their default timestep."""
+
+COARSE_STEP = 0.1
+"""The environments' guard on ``|lambda|_max dt`` [-]: their task is defined at their physics step (1 ms), where the
+presets sit at 0.04-0.07 and a bump response is a few % of its peak away from the converged one (the survey's
+``--presets`` rows); above 0.1 the fastest mode is not resolved at all (every surveyed set off by more than 2 %, up to
+divergence)."""
+
+FLIGHT_LIMIT = 0.1
+"""Largest ``|lambda|_max^2 dt T`` a run accepts silently after a wheel flew for ``T`` seconds [-]: the lift-off
+velocity is first order in ``dt``, and its error moves the landing in proportion to the flight. Conservative: in the
+survey the one separated set below :data:`RESOLVED_STEP` that missed 2 % sat at 0.23, its landing 5.1 % of the peak
+tire force off the ``solve_ivp`` reference (2.6 % at ``dt/2``, 0.12); a third of the separated sets that passed sit
+above 0.1 too, and so does the full-car preset on a 5 cm bump at 10 m/s (0.107, within 1 %)."""
 
 
 class SimulationError(RuntimeError):
@@ -66,6 +90,9 @@ class Plant:
     force_limit, damping_range : optional
         Control ranges of the active force [N] and of each corner's total damping [N s/m]
         (:func:`vv_mujoco.mjcf.build_model`).
+    resolved_step : float
+        The step-size guard's limit on ``|lambda|_max dt`` [-]: a larger value warns (default
+        :data:`RESOLVED_STEP`; the environments use :data:`COARSE_STEP`).
 
     Attributes
     ----------
@@ -88,6 +115,8 @@ class Plant:
     measured : dict
         With ``measurements``: the sensor addresses per corner of each signal of ``MEASUREMENT_SENSORS`` (the
         vertical component of the vector sensors).
+    fastest : float
+        The twin's fastest mode ``|lambda|_max`` [1/s] (the step-size guard's measure).
     q_eq : (nq,) float
         Static equilibrium over a level road at height 0, found by Newton's method on MuJoCo's dynamics.
     static_tire_force, length_eq : (nc,) float
@@ -98,7 +127,7 @@ class Plant:
 
     def __init__(self, vehicle, *, timestep: float | None = None, tire: str = "point", tracks=None,
                  measurements: bool = False, lag: float = 0.0, force_limit: float | None = None,
-                 damping_range=None):
+                 damping_range=None, resolved_step: float = RESOLVED_STEP):
         self.vehicle = vehicle
         self.twin = LinearModel(vehicle)
         self.layout = self.twin.layout
@@ -106,7 +135,8 @@ class Plant:
         self.model = build_model(vehicle, timestep=timestep, tire=tire, tracks=tracks, measurements=measurements,
                                  lag=lag, force_limit=force_limit, damping_range=damping_range, twin=self.twin)
         _warn_stiff_laws(self.layout.corners, self.timestep)
-        _warn_unresolved(self.twin, self.timestep)
+        self.fastest = float(np.abs(self.twin.eigenvalues()).max())
+        _warn_unresolved(self.fastest, self.timestep, resolved_step)
         self._index()
         self.q_eq = self._equilibrium()
         data = mujoco.MjData(self.model)
@@ -382,26 +412,44 @@ class Plant:
             raise SimulationError(f"simulation diverged at t = {time[k]:.6g} s: {reason} (a displacement or velocity "
                                   f"beyond {DIVERGED:g} from equilibrium, or not finite)")
 
+    def check_flights(self, in_contact: np.ndarray, airborne=None) -> np.ndarray:
+        """Warn when a wheel flew too long for the timestep: ``|lambda|_max^2 dt T > FLIGHT_LIMIT``
+        (:data:`FLIGHT_LIMIT`), ``T`` [s] a flight of the record ``in_contact`` (nt, nc).
 
-RESOLVED_STEP = 0.1
-"""Largest ``|lambda|_max dt`` the step-size guard accepts silently [-]: ``lambda`` the eigenvalues of the twin's
-state matrix (undamped frequencies and real damped poles alike). ``scripts/step_size_survey.py`` (its defaults, and
-``--height 0.001 --seed 1``) runs random 1/8 and quarter cars within :mod:`vv_mujoco.bounds` on a cosine bump
-against the same run at ``dt/8``: above 0.1, 42 of 42 sets (5 cm bump) and 26 of 29 (1 mm bump) were off by more
-than 2 % of a peak, up to divergence; the presets sit at 0.04-0.07 at the environments' 1 ms step. The guard is
-necessary, not sufficient: at or below 0.1, 6 of 28 and 8 of 46 sets were off by more than 2 % too (worst 48 % and
-10 %)."""
+        ``airborne`` (nc,) is each wheel's flight so far [steps] when the record continues an earlier one (a chunk
+        of :meth:`vv_mujoco.Simulator.stream`); returns it at the record's end, for the next chunk.
+        """
+        flying = np.zeros(self.nc, dtype=int) if airborne is None else np.array(airborne, dtype=int)
+        longest = flying.copy()
+        n = in_contact.shape[0]
+        for j in range(self.nc):
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], (~in_contact[:, j]).astype(np.int8), [0]])))
+            starts, ends = edges[::2], edges[1::2]
+            lengths = ends - starts  # the airborne stretches [steps]
+            if lengths.size and starts[0] == 0:
+                lengths[0] += flying[j]
+            longest[j] = max(longest[j], lengths.max(initial=0))
+            flying[j] = lengths[-1] if lengths.size and ends[-1] == n else 0
+        flight = float(longest.max(initial=0)) * self.timestep
+        measure = self.fastest ** 2 * self.timestep * flight
+        if measure > FLIGHT_LIMIT:
+            warnings.warn(f"a wheel flew {flight:.3g} s: |lambda|^2 dt T = {measure:.3g} > {FLIGHT_LIMIT:g} "
+                          f"(vv_mujoco.plant.FLIGHT_LIMIT; |lambda| = {self.fastest:.4g} 1/s, dt = "
+                          f"{self.timestep:.3g} s); the landing may be off by more than the validation bars: compare with a "
+                          f"run at timestep = {self.timestep / 4:.3g} s",
+                          RuntimeWarning, stacklevel=3)
+        return flying
 
 
-def _warn_unresolved(twin: LinearModel, timestep: float) -> None:
-    """Warn when ``timestep`` does not resolve the twin's fastest mode (:data:`RESOLVED_STEP`)."""
-    fastest = float(np.abs(twin.eigenvalues()).max())
-    if fastest * timestep > RESOLVED_STEP:
+def _warn_unresolved(fastest: float, timestep: float, limit: float) -> None:
+    """Warn when ``timestep`` does not resolve the twin's fastest mode ``fastest`` [1/s]: ``|lambda|_max dt >
+    limit``."""
+    if fastest * timestep > limit:
         warnings.warn(f"timestep = {timestep:.3g} s does not resolve the vehicle's fastest mode: |lambda| = "
                       f"{fastest:.4g} 1/s (the twin's eigenvalues), |lambda| dt = {fastest * timestep:.3g} > "
-                      f"{RESOLVED_STEP} (vv_mujoco.plant.RESOLVED_STEP); results may be off by far more than the "
-                      f"validation bars: use timestep <= {0.99 * RESOLVED_STEP / fastest:.3g} s (1 % below the "
-                      "limit, so the rounded value is within it)", RuntimeWarning, stacklevel=4)
+                      f"{limit:g}; results may be off by more than the validation bars: use timestep <= "
+                      f"{0.99 * limit / fastest:.3g} s (1 % below the limit, so the rounded value is within it)",
+                      RuntimeWarning, stacklevel=4)
 
 
 def _warn_stiff_laws(corners, timestep: float) -> None:

@@ -79,15 +79,7 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
     rtol, atol, max_step : float
         ``solve_ivp`` (DOP853) tolerances and maximum step [s].
     """
-    t_eval = array("t_eval", t_eval, "s", ndims=(1,), low=0.0, nonempty=True)
-    if np.any(np.diff(t_eval) <= 0.0):
-        i = int(np.flatnonzero(np.diff(t_eval) <= 0.0)[0])
-        raise ParameterError(f"t_eval must be strictly increasing [s], got t_eval[{i + 1}] = {t_eval[i + 1]!r} after "
-                             f"t_eval[{i}] = {t_eval[i]!r}")
-    rtol, atol = positive("rtol", rtol, "(relative)"), positive("atol", atol, "(absolute, in the state's units)")
-    max_step = positive("max_step", max_step, "s")
-    if command is not None and not callable(command):
-        raise ParameterError(f"command must be None or a callable command(t) -> currents [A], got {shown(command)}")
+    t_eval, rtol, atol, max_step = _checked_settings(t_eval, command, rtol, atol, max_step)
     speed = Speed(speed)
     lm = LinearModel(vehicle)
     road = RoadInput(road)
@@ -148,6 +140,19 @@ def reference_response(vehicle, road, speed, t_eval, *, command=None, rtol: floa
     z, rate = road.at(lm.layout, speed, t)
     return ReferenceResponse(t, Y[:, :nq], Y[:, nq:], qdd, force, kt * (-P.T @ lm.static_state()), z, rate, lm,
                              tuple(events), tuple(sorted(stop_events)))
+
+
+def _checked_settings(t_eval, command, rtol, atol, max_step):
+    """The validated output times [s] and solver settings of :func:`reference_response`."""
+    t_eval = array("t_eval", t_eval, "s", ndims=(1,), low=0.0, nonempty=True)
+    if np.any(np.diff(t_eval) <= 0.0):
+        i = int(np.flatnonzero(np.diff(t_eval) <= 0.0)[0])
+        raise ParameterError(f"t_eval must be strictly increasing [s], got t_eval[{i + 1}] = {t_eval[i + 1]!r} after "
+                             f"t_eval[{i}] = {t_eval[i]!r}")
+    if command is not None and not callable(command):
+        raise ParameterError(f"command must be None or a callable command(t) -> currents [A], got {shown(command)}")
+    return (t_eval, positive("rtol", rtol, "(relative)"), positive("atol", atol, "(absolute, in the state's units)"),
+            positive("max_step", max_step, "s"))
 
 
 class _Suspension:

@@ -165,7 +165,8 @@ class Simulator:
         else:
             states, sensors = self._closed_loop(run, controller, command)
         traj = self.plant.trajectory(run["start"], states, sensors, run["z_now"])
-        carry = {"start": states[-1].copy(), "rate": run["rate"][-1].copy()}
+        carry = {"start": states[-1].copy(), "rate": run["rate"][-1].copy(),
+                 "airborne": self.plant.check_flights(traj.in_contact, None if carry is None else carry["airborne"])}
         if "sunk" in run:
             carry["sunk"] = run["sunk"] - self.timestep * run["rate"].sum(axis=0)
         return traj, carry
@@ -279,7 +280,10 @@ class Simulator:
         runs = [self._inputs(p, r, nstep) for p, r in zip(plants, roads)]
         nthread = min(nthread or os.cpu_count() or 1, nbatch)
         states, sensors = self._rollout(plants, runs, nthread)
-        return [p.trajectory(r["start"], s, y, r["z_now"]) for p, r, s, y in zip(plants, runs, states, sensors)]
+        out = [p.trajectory(r["start"], s, y, r["z_now"]) for p, r, s, y in zip(plants, runs, states, sensors)]
+        for p, traj in zip(plants, out):
+            p.check_flights(traj.in_contact)
+        return out
 
     def _plant_for(self, vehicle, road: RoadInput, cache: dict) -> Plant:
         """The compiled plant of a batch element (contact mode: one model per road, with its hfields)."""

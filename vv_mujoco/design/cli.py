@@ -269,7 +269,14 @@ def add_design_commands(subparsers) -> argparse.ArgumentParser:
                      help="white road: upper band limit [Hz] (0: unbounded, quarter car only)")
     rms.add_argument("--speed", type=float, default=20.0, help="speed [m/s]")
     rms.set_defaults(func=rms_command)
+    _add_time_and_frequency_commands(sub)
+    _add_flat_ride_command(sub)
+    _add_spring_commands(sub)
+    return design
 
+
+def _add_time_and_frequency_commands(sub) -> None:
+    """The ``bump``, ``invariant`` and ``absorber`` subcommands."""
     bump = sub.add_parser("bump", formatter_class=_FORMATTER, help="peak acceleration vs peak travel on a bump (§8.5)")
     _design_box_arguments(bump)
     bump.add_argument("--height", type=float, default=0.02, help="cosine bump height [m]")
@@ -294,6 +301,9 @@ def add_design_commands(subparsers) -> argparse.ArgumentParser:
     ab.add_argument("--plot", default="", help="write the absorbed FRFs to this image")
     ab.set_defaults(func=absorber_command)
 
+
+def _add_flat_ride_command(sub) -> None:
+    """The ``flat-ride`` subcommand."""
     fr = sub.add_parser("flat-ride", formatter_class=_FORMATTER,
                         help="flat ride tuning of the bicycle car (ch. 13); presets.jazar_bicycle_car with overrides")
     fr.add_argument("--front-ks", type=float, default=0.0, help="front axle suspension stiffness [N/m] (0: preset)")
@@ -314,6 +324,9 @@ def add_design_commands(subparsers) -> argparse.ArgumentParser:
     fr.add_argument("--plot", default="", help="write the pitch ratio against speed to this image")
     fr.set_defaults(func=flat_ride_command)
 
+
+def _add_spring_commands(sub) -> None:
+    """The ``spring`` subcommand and its calculators."""
     sp = sub.add_parser("spring", formatter_class=_FORMATTER, help="spring and damper calculators (ch. 1, 4)")
     kinds = sp.add_subparsers(dest="kind", required=True)
     coil = kinds.add_parser("coil", formatter_class=_FORMATTER, help="coil spring rate (eq. 1.5)")
@@ -337,4 +350,3 @@ def add_design_commands(subparsers) -> argparse.ArgumentParser:
         p = kinds.add_parser(name, formatter_class=_FORMATTER, help=f"rates in {name} (eqs. 4.29-4.36)")
         p.add_argument("rates", type=float, nargs="+", help="stiffnesses [N/m] or damping coefficients [N s/m]")
     sp.set_defaults(func=spring_command)
-    return design

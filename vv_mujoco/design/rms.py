@@ -413,30 +413,40 @@ def design_curve(family, road: RoadPSD, speed: float, spring_bounds, damping_bou
     out = {key: np.full(budgets.size, np.nan) for key in ("accel", "travel", "spring", "damping")}
     binding = np.zeros(budgets.size, dtype=bool)
     for b, s in enumerate(budgets):
-        log_c, log_a = np.full(ks.size, np.nan), np.full(ks.size, np.inf)
-        for i, (z_of_c, a_of_c, c_of_z) in enumerate(rows):
-            if comfort["travel"][i] <= s:
-                log_c[i], log_a[i] = np.log(comfort["damping"][i]), np.log(comfort["accel"][i])
-            elif log_z[i, -1] <= np.log(s):
-                log_c[i] = float(c_of_z(np.log(s)))
-                log_a[i] = float(a_of_c(log_c[i]))
-        if not np.isfinite(log_a).any():
+        best = _budget_design(family, road, speed, s, ks, rows, comfort, log_z[:, -1], (c_lo, c_hi))
+        if best is None:
             continue
-        i = int(np.argmin(log_a))
-        log_k = np.log(ks[i])
-        if 0 < i < ks.size - 1 and np.isfinite(log_a[i - 1:i + 2]).all():
-            log_k, log_c_best = _parabola_vertex(np.log(ks[i - 1:i + 2]), log_a[i - 1:i + 2], log_c[i - 1:i + 2])
-        else:
-            log_c_best = log_c[i]
-        k = float(np.exp(log_k))
-        c_star = float(np.exp(np.interp(log_k, np.log(ks), np.log(comfort["damping"]))))
-        c, binds = _polish(family, road, speed, k, float(np.exp(log_c_best)), s, (c_lo, c_hi), c_star)
+        k, c, binding[b] = best
         values = rms(family, k, c, road, speed)
         out["spring"][b], out["damping"][b] = k, c
         out["accel"][b], out["travel"][b] = float(values[ACCEL]), float(values[TRAVEL])
-        binding[b] = binds
     return DesignCurve(budgets, out["accel"], out["travel"], out["spring"], out["damping"], binding, family,
                        (k_lo, k_hi), (c_lo, c_hi), {"chart": chart, "comfort": comfort})
+
+
+def _budget_design(family, road, speed, s, ks, rows, comfort, log_z_max_c, damping_box):
+    """The best design ``(k, c, binding)`` of one travel budget ``s`` [m] over the spring grid ``ks`` (rows of
+    :func:`_row_interpolants`, the comfort optima and each row's log travel at the largest damping), or None when no
+    design of the box meets the budget (see :func:`design_curve`)."""
+    log_c, log_a = np.full(ks.size, np.nan), np.full(ks.size, np.inf)
+    for i, (z_of_c, a_of_c, c_of_z) in enumerate(rows):
+        if comfort["travel"][i] <= s:
+            log_c[i], log_a[i] = np.log(comfort["damping"][i]), np.log(comfort["accel"][i])
+        elif log_z_max_c[i] <= np.log(s):
+            log_c[i] = float(c_of_z(np.log(s)))
+            log_a[i] = float(a_of_c(log_c[i]))
+    if not np.isfinite(log_a).any():
+        return None
+    i = int(np.argmin(log_a))
+    log_k = np.log(ks[i])
+    if 0 < i < ks.size - 1 and np.isfinite(log_a[i - 1:i + 2]).all():
+        log_k, log_c_best = _parabola_vertex(np.log(ks[i - 1:i + 2]), log_a[i - 1:i + 2], log_c[i - 1:i + 2])
+    else:
+        log_c_best = log_c[i]
+    k = float(np.exp(log_k))
+    c_star = float(np.exp(np.interp(log_k, np.log(ks), np.log(comfort["damping"]))))
+    c, binds = _polish(family, road, speed, k, float(np.exp(log_c_best)), s, damping_box, c_star)
+    return k, c, binds
 
 
 def _row_interpolants(log_c, log_z, log_a):

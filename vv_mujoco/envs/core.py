@@ -20,7 +20,7 @@ import numpy as np
 from .._checks import ParameterError
 from ..metrics import ride_metrics
 from ..metrics.weighting import ChunkFilter, weighting_sos
-from ..plant import DIVERGED, Plant, SimulationError, Stepper
+from ..plant import COARSE_STEP, DIVERGED, Plant, SimulationError, Stepper
 from ..roads.input import RoadInput, Speed, distances
 from .episodes import draw_episode, randomized_vehicle
 from .observation import Observation
@@ -112,7 +112,7 @@ class Cars:
         act = self.config.actuator
         damping = (act.c_min, act.c_max) if not act.active else None
         return Plant(vehicle, timestep=self.physics_dt, measurements=True, lag=act.lag or 0.0,
-                     force_limit=act.force_limit, damping_range=damping)
+                     force_limit=act.force_limit, damping_range=damping, resolved_step=COARSE_STEP)
 
     def _allocate(self) -> None:
         n, nc, plant = self.n, self.nc, self.plants[0]
