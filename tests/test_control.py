@@ -12,7 +12,7 @@ import scipy.linalg
 from conftest import QUARTER_CARS
 
 import vv_mujoco as vv
-from vv_mujoco.control import LQR, Groundhook, Hybrid, Passive, Skyhook
+from vv_mujoco.control import LQR, Groundhook, Hybrid, Passive, PreviewLQR, Skyhook
 
 CARS = {k: QUARTER_CARS[k] for k in ("passenger", "mathworks")}
 WEIGHTS = {"body_accel": 1.0, "suspension_travel": 1e4, "tire_deflection": 1e5, "force": 1e-8}
@@ -172,6 +172,87 @@ def test_lqr_cost_over_an_iso_road_in_mujoco_matches_expected_cost():
         assert cost == pytest.approx(lqr.expected_cost(ISO_C, speed, passive=controller is None), rel=2e-2)
         for name, value in measured.items():
             assert value == pytest.approx(expected[name], rel=3e-2, abs=1e-12), name
+
+
+# ----------------------------------------------------------------------------------------------------- preview LQR
+def delay_line_optimum(lqr, tau, dt, q):
+    """Optimal average cost of the LQR's plant, discretized at ``dt`` (zero-order hold on the force and on the road
+    rate, exact), when the road rates of the next ``tau / dt`` intervals are known: the discrete Riccati solution of
+    the plant augmented with those rates as a delay line (Tomizuka 1976), the new rate entering its end as white
+    noise of variance ``q / dt``; the cost rate sampled at the start of each interval."""
+    A, B, Bw, Q, R, N = lqr.A, lqr.B, lqr.Bw, lqr.Q, lqr.R, lqr.N
+    nx, nu, n = A.shape[0], B.shape[1], int(round(tau / dt))
+    M = np.zeros((nx + nu + 1, nx + nu + 1))
+    M[:nx, :nx], M[:nx, nx:nx + nu], M[:nx, nx + nu:] = A, B, Bw
+    E = scipy.linalg.expm(M * dt)
+    na = nx + n
+    Aa, Ba, G = np.zeros((na, na)), np.zeros((na, nu)), np.zeros((na, 1))
+    Aa[:nx, :nx], Ba[:nx] = E[:nx, :nx], E[:nx, nx:nx + nu]
+    if n:
+        Aa[:nx, nx:nx + 1] = E[:nx, nx + nu:]
+        Aa[nx:na - 1, nx + 1:] = np.eye(n - 1)
+        G[-1, 0] = 1.0
+    else:
+        G[:nx] = E[:nx, nx + nu:]
+    Qa, Sa = np.zeros((na, na)), np.zeros((na, nu))
+    Qa[:nx, :nx], Sa[:nx] = Q * dt, N * dt
+    P = scipy.linalg.solve_discrete_are(Aa, Ba, Qa, R * dt, s=Sa)
+    return (G.T @ P @ G).item() * q / dt**2
+
+
+@pytest.mark.parametrize("preview", [0.0, 0.5, 1.0, 2.0])
+def test_preview_lqr_cost_is_the_optimum_of_the_delay_line_riccati_solution(preview):
+    """Asserts PreviewLQR.white_road_cost (the closed form J(0) - q (P B_w)^T W(tau) P B_w) equals the optimal cost of
+    the independent discrete design with the previewed road rates as a delay-line state, extrapolated to dt -> 0
+    from 0.5 ms and 0.25 ms (Richardson, first order), within 2e-4: the continuous law is the optimal one."""
+    car, speed = CARS["passenger"], 20.0
+    ctrl = PreviewLQR(car, WEIGHTS, preview=preview, speed=speed)
+    q = 2 * np.pi**2 * ISO_C.n0**2 * ISO_C.gd_n0 * speed
+    coarse, fine = (delay_line_optimum(ctrl, preview / speed, dt, q) for dt in (0.5e-3, 0.25e-3))
+    assert 2 * fine - coarse == pytest.approx(ctrl.white_road_cost(ISO_C), rel=2e-4)
+
+
+def test_preview_lqr_spectral_cost_equals_the_closed_form_and_zero_preview_is_the_lqr():
+    """Asserts the expected cost integrated over the preview loop's spectrum equals the time-domain closed form on a
+    white road rate (rtol 1e-7) at 0-4 m of preview, falls with the preview, and at zero preview equals LQR's gain and
+    LQR.expected_cost (rtol 1e-12) on a band-limited road too."""
+    car, speed = CARS["passenger"], 20.0
+    costs = []
+    for preview in (0.0, 0.25, 1.0, 4.0):
+        ctrl = PreviewLQR(car, WEIGHTS, preview=preview, speed=speed)
+        costs.append(ctrl.expected_cost(ISO_C, speed))
+        assert costs[-1] == pytest.approx(ctrl.white_road_cost(ISO_C), rel=1e-7)
+    assert np.all(np.diff(costs) < 0)
+    blind, lqr = PreviewLQR(car, WEIGHTS, preview=0.0, speed=speed), LQR(car, WEIGHTS)
+    np.testing.assert_array_equal(blind.gain, lqr.gain)
+    band = vv.RoadPSD.iso8608("B", n_min=0.011, n_max=2.83)
+    assert blind.expected_cost(band, speed) == pytest.approx(lqr.expected_cost(band, speed), rel=1e-12)
+
+
+@pytest.mark.slow
+def test_preview_lqr_in_mujoco_meets_its_expected_cost_and_the_predicted_gain_over_the_lqr(measure):
+    """Asserts MuJoCo closed loops on one 500 m period of a class C road at 20 m/s (as the LQR test above): the
+    preview controller's time-averaged cost (1 m ahead, 50 ms) is within 2 % of its expected cost, and its ratio to
+    the LQR's cost on the same road is within 1 % of the ratio of their expected costs (about 0.80)."""
+    car, length, speed, settle = CARS["passenger"], 500.0, 20.0, 5.0
+    road = Periodic(ISO_C.sample(length, 0.01, seed=0))
+    sim = vv.Simulator(car, road, speed)
+    measured = {}
+    for name, ctrl in (("lqr", LQR(car, WEIGHTS)), ("preview", PreviewLQR(car, WEIGHTS, preview=1.0, speed=speed,
+                                                                           road=road))):
+        traj = sim.run(settle + length / speed, controller=ctrl)
+        keep = traj.t >= settle - 1e-9
+        assert traj.in_contact[keep].all()
+        series = {"body_accel": traj.body_accel, "suspension_travel": traj.suspension_travel[:, 0],
+                  "tire_deflection": traj.output("tire_force") / car.kt, "force": traj.actuator_force[:, 0]}
+        measured[name] = sum(ctrl.term_weights[n] * np.mean(v[keep] ** 2) for n, v in series.items())
+    preview = PreviewLQR(car, WEIGHTS, preview=1.0, speed=speed)
+    expected = preview.expected_cost(ISO_C, speed)
+    measure("preview LQR cost in MuJoCo vs PreviewLQR.expected_cost, rel. error", abs(measured["preview"] / expected
+                                                                                      - 1), 0.02)
+    predicted = expected / LQR(car, WEIGHTS).expected_cost(ISO_C, speed)
+    measure("preview LQR / LQR cost in MuJoCo vs expected ratio, rel. error",
+            abs(measured["preview"] / measured["lqr"] / predicted - 1), 0.01, predicted)
 
 
 def test_full_car_lqr_is_stabilizing_with_the_optimal_warp_feedforward():
@@ -395,6 +476,15 @@ def test_controller_calls_take_microseconds():
     (lambda car: LQR(vv.presets.one_eighth_car()).expected_cost(ISO_C, 20.0),
      r"variance of body_accel is unbounded"),
     (lambda car: Skyhook(1000.0).damping(0.0, FakeState()), r"damping\(\) is defined for the semi-active modes"),
+    (lambda car: PreviewLQR(vv.presets.jazar_bicycle_car(), preview=1.0, speed=20.0), r"one-corner car"),
+    (lambda car: PreviewLQR(dataclasses.replace(car, ct=100.0), {"body_accel": 1.0, "tire_force": 1e-6}, preview=1.0,
+                            speed=20.0), r"not the tire force of a damped tire"),
+    (lambda car: PreviewLQR(vv.presets.one_eighth_car(), preview=1.0, speed=20.0), r"1/8 car's body acceleration"),
+    (lambda car: PreviewLQR(car, preview=-1.0, speed=20.0), r"preview must be a finite number >= 0 m"),
+    (lambda car: PreviewLQR(car, preview=1.0, speed=0.0), r"speed must be a finite number > 0 m/s"),
+    (lambda car: PreviewLQR(car, preview=1.0, speed=20.0, points=1), r"points must be an int >= 2"),
+    (lambda car: PreviewLQR(car, preview=1.0, speed=20.0).expected_cost(ISO_C, 10.0), r"the design speed 20 m/s"),
+    (lambda car: PreviewLQR(car, preview=1.0, speed=20.0)(0.0, FakeState()), r"built without a road"),
 ])
 def test_bad_controller_inputs_raise_parameter_error(make, match):
     """Asserts invalid gains, alpha, modes, damping ranges, weights and roads raise ParameterError naming them."""

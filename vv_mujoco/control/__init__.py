@@ -10,9 +10,13 @@ imports MuJoCo.
   each ideal active or semi-active (a variable damper in ``[c_min, c_max]``, :data:`MODES`).
 * :mod:`~vv_mujoco.control.lqr`: :class:`LQR`, full-state feedback designed on the analytic twin
   (:class:`~vv_mujoco.linear.LinearModel`) with the road as a disturbance, and its expected cost on ISO 8608 roads.
+* :mod:`~vv_mujoco.control.preview`: :class:`PreviewLQR`, the optimal preview controller (the LQR plus a feedforward
+  of the road ahead) of a one-corner car, and its expected cost.
 """
 
 from .hooks import MODES, Groundhook, Hybrid, Passive, Skyhook
 from .lqr import DEFAULT_LQR_WEIGHTS, LQR
+from .preview import PREVIEW_POINTS, PreviewLQR
 
-__all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "Groundhook", "Hybrid", "Passive", "Skyhook"]
+__all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "PREVIEW_POINTS", "Groundhook", "Hybrid", "Passive", "PreviewLQR",
+           "Skyhook"]
