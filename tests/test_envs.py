@@ -190,6 +190,62 @@ def test_lqr_average_cost_matches_the_analytic_lqr_cost(measure):
     assert lqr.expected_cost(vv.RoadPSD.iso8608("B", n_min=0.011, n_max=2.83), 20.0, passive=True) > expected
 
 
+LQ_IDS = [i for i in IDS if i.endswith("ActiveLQ-v0")]
+
+
+@pytest.mark.parametrize("env_id", LQ_IDS)
+def test_lq_reward_is_the_lqr_cost_of_the_record_per_physics_step(env_id):
+    """Asserts that on every lq task each step's reward is minus the mean over its physics steps of the LQR's cost
+    ``w_a a^2 + w_p pitch''^2 + w_r roll''^2 + sum_c (w_s x_c^2 + w_t d_c^2 + w_u F_c^2)``, rebuilt from the
+    episode's record (the Simulator's Trajectory fields; d = dynamic tire force / kt) with the spec's weights, under
+    small random actions (rtol 1e-9)."""
+    env = gym.make(env_id)
+    base = env.unwrapped
+    rng = np.random.default_rng(0)
+    env.reset(seed=5)
+    rewards = [env.step(rng.uniform(-0.05, 0.05, env.action_space.shape).astype(np.float32))[1] for _ in range(150)]
+    w, tr = base.config.reward.lq, base.trajectory()
+    kt = np.array([c.kt for c in base.vehicle.layout().corners])
+    dofs = base.vehicle.layout().dofs
+    cost = (w["body_accel"] * tr.body_accel**2 + w["pitch_accel"] * tr.pitch_accel**2 * ("pitch" in dofs)
+            + w["roll_accel"] * tr.roll_accel**2 * ("roll" in dofs)
+            + (w["suspension_travel"] * tr.suspension_travel**2
+               + w["tire_deflection"] * ((tr.tire_force - tr.static_tire_force) / kt)**2
+               + w["force"] * tr.actuator_force**2).sum(axis=1))
+    np.testing.assert_allclose(rewards, -cost.reshape(len(rewards), -1).mean(axis=1), rtol=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("env_id", LQ_IDS)
+def test_lq_task_costs_meet_the_analytic_passive_cost_and_the_lqr_reaches_its_optimum(env_id, measure):
+    """Asserts, over four 60 s episodes on class B at 20 m/s (the first 2 s left out): the passive car's mean cost
+    per step is within 1 % of the analytic passive cost (envs.optimum.lq_optimum, passive=True: the twin's spectral
+    cost), and the LQR policy's cost, relative to the passive car's on the same roads, achieves at least 85 % of the
+    improvement the analytic optimum LQR.expected_cost promises, and no more than 102 % of it. The LQR is optimal
+    for continuous control; the environment holds its force for 10 ms, which costs the last few percent."""
+    from vv_mujoco.envs.optimum import lq_optimum
+
+    env = gym.make(env_id, overrides={**LINEAR_ROAD, "timing": {"episode_seconds": 60.0}})
+    costs = {}
+    for name in ("passive", "lqr"):
+        policy = make_policy(name, env)
+        costs[name] = []
+        for seed in range(4):
+            obs, _ = env.reset(seed=seed)
+            rewards = []
+            for _ in range(env.unwrapped.max_episode_steps):
+                obs, reward, terminated, truncated, _ = policy.step(env, obs)
+                rewards.append(reward)
+            costs[name].append(-np.mean(rewards[200:]))
+    config = env.unwrapped.config
+    passive, optimum = lq_optimum(config, "B", 20.0, passive=True), lq_optimum(config, "B", 20.0)
+    measure("lq tasks: passive mean cost vs the analytic cost, rel. error", abs(np.mean(costs["passive"]) / passive
+                                                                               - 1), 0.01)
+    reached = (1 - np.mean(costs["lqr"]) / np.mean(costs["passive"])) / (1 - optimum / passive)
+    measure("lq tasks: 1 - LQR's fraction of the optimal improvement", 1 - reached, 0.15)
+    assert reached <= 1.02
+
+
 def test_comfort_reward_is_the_episode_a_w_of_the_metrics():
     """Asserts the comfort terms of an episode sum to -steps x a_w^2, a_w from metrics.ride_metrics (the same Wk
     filter at the physics rate, from rest), and the weighted_accel observation is that filter's state."""
@@ -398,6 +454,14 @@ def test_user_spec_file_and_vehicle_randomization(tmp_path):
     ({"road": {"events": [{"type": "Pothole", "height": 0.1}]}}, r"road.events\[0\].height does not apply"),
     ({"road": {"events": [{"type": "CosineBump", "height": 0.1, "start": -1.0}]}}, r"road.events\[0\].start must be"),
     ({"extra": 1}, r"extra is not a known key"),
+    ({"reward": {"kind": "quadratic"}}, r"reward.kind must be one of \['ride', 'lq'\]"),
+    ({"reward": {"lq": {"force": 1.0}}}, r"reward.lq applies to kind = 'lq'"),
+    ({"reward": {"kind": "lq", "travel": 1.0}}, r"reward.travel applies to kind = 'ride'"),
+    ({"reward": {"kind": "lq", "weighting": "Wk"}}, r"reward.weighting must be 'none' with kind = 'lq'"),
+    ({"reward": {"kind": "lq", "lq": {"travel": 1.0}}}, r"reward.lq.travel is not a known key"),
+    ({"reward": {"kind": "lq", "lq": {"force": -1.0}}}, r"reward.lq.force must be a number in \[0, 1e\+12\]"),
+    ({"reward": {"kind": "lq"}, "actuator": {"type": "semi_active", "c_min": 100.0, "c_max": 3000.0}},
+     r"reward.kind 'lq' needs type = 'active'"),
 ])
 def test_spec_errors_name_the_field_and_the_allowed_range(table, match):
     """Asserts malformed specs raise SpecError naming the field and what is allowed."""

@@ -108,6 +108,8 @@ class Plant:
         Addresses of the body heave and of each corner's wheel (the body for the 1/8 car, which has no wheel).
     tire_u, active_u, damper_u : (nc,) int
         Actuator ids per corner: the tire (road element), the active force, the damping command.
+    tire_stiffness, tire_damping : (nc,) float
+        Each corner's tire rate kt [N/m] and damping ct [N s/m].
     s_accel, s_angacc : slice or None
         Sensor slices of the CG's linear acceleration (3) and angular acceleration (3, cars that pitch or roll).
     s_tire, s_active, s_length : (nc,) int
@@ -183,7 +185,8 @@ class Plant:
         self.mr = [(j, c.semi_active, m.actuator(element("damper_mr", c.name)).id)
                    for j, c in enumerate(corners) if isinstance(c.semi_active, MRDamper)]
         self.tire_damping = np.array([c.ct for c in corners])
-        self.rate_gain = self.tire_damping / np.array([c.kt for c in corners])  # ctrl = z_road + (ct/kt) z_road'
+        self.tire_stiffness = np.array([c.kt for c in corners])
+        self.rate_gain = self.tire_damping / self.tire_stiffness  # ctrl = z_road + (ct/kt) z_road'
         self.s_accel = self.sensor_slice("body_accel")
         self.s_angacc = self.sensor_slice("body_angacc") if len(layout.dofs) > 1 else None
         self.s_tire = np.array([self.sensor(element("tire_force", c)) for c in self.corners])

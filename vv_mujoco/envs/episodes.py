@@ -8,6 +8,7 @@ evaluation. Vehicle factors (``vehicle.randomize``) come from the environment's 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -16,7 +17,7 @@ from .. import roads
 from .._checks import ParameterError
 from .spec import TRAIN_ROAD_SEEDS
 
-__all__ = ["Episode", "draw_episode", "make_road", "randomized_vehicle", "RESET_OPTIONS", "MAX_SPEED"]
+__all__ = ["Episode", "draw_episode", "make_road", "randomized_vehicle", "track_model", "RESET_OPTIONS", "MAX_SPEED"]
 
 RESET_OPTIONS = ("road", "road_class", "road_seed", "speed")
 """The keys ``reset(options=...)`` accepts."""
@@ -44,6 +45,19 @@ class Episode:
     def info(self) -> dict:
         """What ``reset`` returns as its info."""
         return {"road_class": self.road_class, "speed": self.speed, "road_seed": self.road_seed}
+
+
+def track_model(spec, layout):
+    """The right track relative to the left of a spec's road on ``layout``, as ``tracks`` of
+    :meth:`RoadPSD.sample <vv_mujoco.roads.RoadPSD.sample>` and :meth:`LQR.expected_cost
+    <vv_mujoco.control.LQR.expected_cost>` take it: None for one track, ``"identical"``, ``"independent"``, or the
+    isotropic-road coherence of the layout's track width (:func:`vv_mujoco.roads.coherence_model`)."""
+    if len(set(layout.tracks)) == 1:
+        return None
+    if spec.tracks == "coherence":
+        width = float(np.ptp([c.y for c in layout.corners]))
+        return functools.partial(roads.coherence_model, track_width=width)
+    return spec.tracks
 
 
 def draw_episode(config, layout, rng: np.random.Generator, road_seed: int | None, options: dict | None) -> Episode:
@@ -96,13 +110,8 @@ def make_road(config, layout, road_class: str, speed: float, road_seed: int) -> 
     count = max(2, int(math.ceil(reach / dx)))
     rng = np.random.default_rng(road_seed)
     psd = roads.RoadPSD.iso8608(road_class)
-    tracks = None
-    if len(set(layout.tracks)) > 1:
-        tracks = spec.tracks
-        if tracks == "coherence":
-            width = float(np.ptp([c.y for c in layout.corners]))
-            tracks = lambda n: roads.coherence_model(n, track_width=width)  # noqa: E731
-    profile = psd.sample(count * dx, dx, rng, tracks=tracks, n_min=spec.band[0], n_max=spec.band[1])
+    profile = psd.sample(count * dx, dx, rng, tracks=track_model(spec, layout), n_min=spec.band[0],
+                         n_max=spec.band[1])
     right = None if profile.z_right is None else profile.z_right - profile.z_right[0]
     profile = roads.Profile(profile.x, profile.z - profile.z[0], right)
     events = []

@@ -111,8 +111,8 @@ def make_policy(name: str, env, **options):
 
     ``skyhook``: :class:`vv_mujoco.control.Skyhook`, ``c_sky`` (default :data:`DEFAULT_SKYHOOK` x sprung mass per
     corner) in active mode, or the continuous semi-active mode within the environment's damping range. ``lqr``:
-    :class:`vv_mujoco.control.LQR` with ``weights`` (default :data:`vv_mujoco.control.DEFAULT_LQR_WEIGHTS`),
-    active environments only.
+    :class:`vv_mujoco.control.LQR` with ``weights`` (default: the ``[reward.lq]`` weights of an ``lq`` reward, else
+    :data:`vv_mujoco.control.DEFAULT_LQR_WEIGHTS`), active environments only.
     """
     from .. import control
 
@@ -130,7 +130,9 @@ def make_policy(name: str, env, **options):
     if name == "lqr":
         if not base.active:
             raise ParameterError("policy 'lqr' needs an active actuator; this environment is semi-active")
-        return ControllerPolicy(control.LQR(vehicle, options.get("weights")), name)
+        reward = base.config.reward
+        default = reward.lq if reward.kind == "lq" else None
+        return ControllerPolicy(control.LQR(vehicle, options.get("weights", default)), name)
     raise ParameterError(f"policy must be one of {list(MODEL_POLICIES)} or a path to a saved model (.zip), "
                          f"got {name!r}")
 

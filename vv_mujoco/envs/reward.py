@@ -15,6 +15,12 @@ for per-corner signals, over the corners (the Rewards table of :mod:`vv_mujoco.e
 
 :class:`Reward` declares the signals it needs (columns of the environment's signal map) and turns a batch of
 control periods into the terms, one row per car, by name (:data:`TERMS`).
+
+With ``kind = "lq"`` the terms are those of the LQR's cost instead (:class:`vv_mujoco.control.LQR`, weights
+``[reward.lq]``), per physics step and summed over the corners: ``comfort`` ``w <a^2>`` (raw), ``pitch``, ``roll``
+as above, ``travel`` ``w sum_c <x_c^2>`` [m^2], ``tire_load`` ``w sum_c <d_c^2>`` with the tire deflection
+``d = (F_tire - F_static) / kt`` [m], ``force`` ``w sum_c <F_c^2>`` [N^2]. The mean reward per step of an episode
+is then minus the time average of that cost, whose expectation under the LQR is ``LQR.expected_cost``.
 """
 
 from __future__ import annotations
@@ -57,18 +63,25 @@ class Reward:
         cg = plant.s_accel.start + 2
         self.cg = signals.add("cg_accel", [cg], 1.0, GRAVITY)
         self.travel = signals.add("travel", plant.s_length, 1.0 / self.x_stop, "length_eq")
-        tire = signals.add("tire_load", plant.s_tire, "1/static_tire_force", "static_tire_force")
-        quadratic = {"travel": (self.travel, rew.travel / (nc * fs)), "tire_load": (tire, rew.tire_load / (nc * fs))}
-        if not self.weighted:
-            quadratic["comfort"] = (self.cg, rew.body_accel / fs)
+        lq = rew.kind == "lq"
+        tire = signals.add(*(("tire_deflection", plant.s_tire, "1/tire_stiffness") if lq else
+                             ("tire_load", plant.s_tire, "1/static_tire_force")), "static_tire_force")
         self.force = self.rate = None
         if act.active:
             self.force = signals.add("force", plant.s_active, 1.0 / act.force_limit, 0.0)
-            quadratic["force"] = (self.force, rew.force / (nc * fs))
             if rew.power > 0:
                 self.rate = signals.add("travel_rate", plant.measured["travel_rate"], 1.0, 0.0)
+        if lq:
+            quadratic = self._lq_terms(rew.lq, tire, act.force_limit)
+        else:
+            quadratic = {"travel": (self.travel, rew.travel / (nc * fs)),
+                         "tire_load": (tire, rew.tire_load / (nc * fs))}
+            if not self.weighted:
+                quadratic["comfort"] = (self.cg, rew.body_accel / fs)
+            if act.active:
+                quadratic["force"] = (self.force, rew.force / (nc * fs))
         for term, axis in (("pitch", 1), ("roll", 0)):
-            weight = getattr(rew, f"{term}_accel")
+            weight = rew.lq[f"{term}_accel"] if rew.kind == "lq" else getattr(rew, f"{term}_accel")
             if weight > 0 and term in plant.layout.dofs:
                 column = signals.add(f"{term}_accel", [plant.s_angacc.start + axis], 1.0, 0.0)
                 quadratic[term] = (column, weight / fs)
@@ -80,6 +93,16 @@ class Reward:
         self.w_rate = rew.action_rate / nc
         self.penalty = limits.penalty
         self.G = None
+
+    def _lq_terms(self, lq: dict, deflection: slice, force_limit: float) -> dict:
+        """``kind = "lq"``: the LQR's cost ``w_a a^2 + sum_c (w_s x_c^2 + w_t d_c^2 + w_u F_c^2)`` per physics step
+        (raw CG acceleration [m/s^2], travel [m], tire deflection ``(F_tire - F_static) / kt`` [m], the columns
+        ``deflection``, force [N]), summed over the corners as :class:`vv_mujoco.control.LQR` weighs them."""
+        fs = self.fs
+        return {"comfort": (self.cg, lq["body_accel"] / fs),
+                "travel": (self.travel, lq["suspension_travel"] * self.x_stop**2 / fs),
+                "tire_load": (deflection, lq["tire_deflection"] / fs),
+                "force": (self.force, lq["force"] * force_limit**2 / fs)}
 
     def bind(self, ncolumns: int) -> None:
         """Build the weights of the quadratic terms once the signal map is complete: ``G`` maps the flattened squares

@@ -11,7 +11,7 @@ A spec file describes one environment (see ``envs/quarter_car_active.toml`` for 
     [road]         # ISO 8608 classes, speed [m/s] or range, tracks, grid step, band, [[road.events]]
     [actuator]     # type "active" (force_limit [N], lag [s]) or "semi_active" (c_min, c_max [N s/m])
     [observation]  # signals, road preview, clip
-    [reward]       # weights of the documented terms, accel weighting
+    [reward]       # kind (ride or lq), weights of the documented terms, accel weighting; [reward.lq] LQR weights
     [limits]       # bump-stop travel [m], terminate, penalty
     [timing]       # physics_hz, control_hz, episode_seconds
 
@@ -28,12 +28,13 @@ from __future__ import annotations
 import copy
 import dataclasses
 import difflib
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._checks import ParameterError
+from ..control.lqr import DEFAULT_LQR_WEIGHTS
+from .checker import Checker, SpecError
 
 __all__ = ["SpecError", "EnvConfig", "VehicleSpec", "RoadSpec", "EventSpec", "ActuatorSpec", "ObservationSpec",
            "RewardSpec", "LimitsSpec", "TimingSpec", "load_spec", "read_spec", "spec_dir", "spec_path",
@@ -57,12 +58,9 @@ EVENT_TYPES = ("CosineBump", "HalfSineBump", "SpeedHump", "Pothole")
 _ROAD_CLASSES = tuple("ABCDEFGH")
 _ACTUATORS = ("active", "semi_active")
 _WEIGHTINGS = ("Wk", "none")
+_REWARD_KINDS = ("ride", "lq")
 _TRACKS = ("identical", "independent", "coherence")
 _WHEELED_PRESETS = None  # filled lazily: presets returning a car with wheels
-
-
-class SpecError(ParameterError):
-    """An environment spec is malformed: the message names the file, the field and what is allowed."""
 
 
 def _doc(default, doc: str):
@@ -144,6 +142,11 @@ class ObservationSpec:
 class RewardSpec:
     """``[reward]``: weights of the reward terms (SuspensionEnv's Rewards table), all >= 0."""
 
+    kind: str = _doc("ride", "ride: the terms below; lq: the LQR's quadratic cost per physics step, weights in "
+                             "[reward.lq]")
+    lq: dict = _doc({}, "kind = 'lq': vv_mujoco.control.LQR weights over DEFAULT_LQR_WEIGHTS (body_accel [1], "
+                        "pitch_accel, roll_accel [m^2/rad^2], suspension_travel, tire_deflection per corner [1/s^4], "
+                        "force per corner [1/kg^2])")
     weighting: str = _doc("Wk", "ISO 2631-1 weighting of the body acceleration: Wk or none")
     body_accel: float = _doc(1.0, "comfort: mean square weighted CG acceleration [1/(m/s^2)^2]")
     pitch_accel: float = _doc(0.0, "mean square pitch acceleration [1/(rad/s^2)^2]")
@@ -275,69 +278,6 @@ def spec_path(name) -> Path:
 
 
 # --------------------------------------------------------------------------------------------------- validation
-class _Checker:
-    """Validation helpers that prefix every message with the file and the dotted field name."""
-
-    def __init__(self, source: str):
-        self.source = source
-
-    def fail(self, field: str, message: str):
-        raise SpecError(f"{self.source}: {field} {message}")
-
-    def keys(self, field: str, table, allowed) -> None:
-        if not isinstance(table, dict):
-            self.fail(field, f"must be a table, got {table!r}")
-        for key in table:
-            if key not in allowed:
-                guess = difflib.get_close_matches(key, sorted(allowed), n=1)
-                hint = f"; did you mean {guess[0]!r}?" if guess else ""
-                where = f"{field}.{key}" if field else key
-                self.fail(where, f"is not a known key (allowed: {sorted(allowed)}){hint}")
-
-    def section(self, name: str, table: dict) -> dict:
-        """The section's keys checked against its dataclass, merged over its defaults."""
-        self.keys(name, table, DEFAULTS[name])
-        return _merge(DEFAULTS[name], table)
-
-    def number(self, field, value, low=-math.inf, high=math.inf, unit="", *, low_open=False, integer=False):
-        rule = f"in {'(' if low_open else '['}{low:g}, {high:g}]" if math.isfinite(high) else (
-            f"{'>' if low_open else '>='} {low:g}")
-        ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-        if ok and integer:
-            ok = float(value) == int(value)
-        if ok:
-            ok = (value > low if low_open else value >= low) and value <= high
-        if not ok:
-            kind = "an integer" if integer else "a number"
-            self.fail(field, f"must be {kind} {rule} {unit}, got {value!r}".rstrip())
-        return int(value) if integer else float(value)
-
-    def choice(self, field, value, allowed):
-        if value not in allowed:
-            guess = difflib.get_close_matches(str(value), [str(a) for a in allowed], n=1)
-            hint = f"; did you mean {guess[0]!r}?" if guess else ""
-            self.fail(field, f"must be one of {list(allowed)}, got {value!r}{hint}")
-        return value
-
-    def boolean(self, field, value):
-        if not isinstance(value, bool):
-            self.fail(field, f"must be true or false, got {value!r}")
-        return value
-
-    def span(self, field, value, low=-math.inf, high=math.inf, unit="", *, low_open=False):
-        """A value or a ``[low, high]`` range, returned as a ``(low, high)`` tuple."""
-        if isinstance(value, (list, tuple)):
-            if len(value) != 2:
-                self.fail(field, f"must be a number or a [low, high] range {unit}, got {value!r}".rstrip())
-            a = self.number(f"{field}[0]", value[0], low, high, unit, low_open=low_open)
-            b = self.number(f"{field}[1]", value[1], low, high, unit, low_open=low_open)
-            if b < a:
-                self.fail(field, f"must be a [low, high] range with high >= low {unit}, got {value!r}".rstrip())
-            return (a, b)
-        x = self.number(field, value, low, high, unit, low_open=low_open)
-        return (x, x)
-
-
 def _wheeled_presets() -> tuple[str, ...]:
     global _WHEELED_PRESETS
     if _WHEELED_PRESETS is None:
@@ -346,6 +286,12 @@ def _wheeled_presets() -> tuple[str, ...]:
 
         _WHEELED_PRESETS = tuple(n for n in presets.__all__ if not isinstance(getattr(presets, n)(), OneEighthCar))
     return _WHEELED_PRESETS
+
+
+def _section(chk: Checker, name: str, table: dict) -> dict:
+    """The section's keys checked against its dataclass, merged over its defaults."""
+    chk.keys(name, table, DEFAULTS[name])
+    return _merge(DEFAULTS[name], table)
 
 
 def _merge(base: dict, override: dict) -> dict:
@@ -359,7 +305,7 @@ def _merge(base: dict, override: dict) -> dict:
     return out
 
 
-def _vehicle(chk: _Checker, table: dict) -> VehicleSpec:
+def _vehicle(chk: Checker, table: dict) -> VehicleSpec:
     chk.keys("vehicle", table, DEFAULTS["vehicle"])
     if table.get("preset") is None:
         chk.fail("vehicle.preset", f"is required: one of {list(_wheeled_presets())}")
@@ -384,13 +330,13 @@ def _vehicle(chk: _Checker, table: dict) -> VehicleSpec:
     return VehicleSpec(preset=preset, params=params, randomize=spread)
 
 
-def _tracks(chk: _Checker, value):
+def _tracks(chk: Checker, value):
     if isinstance(value, str):
         return chk.choice("road.tracks", value, _TRACKS)
     return chk.number("road.tracks", value, 0.0, 1.0, "(cross-spectral ratio rho of the right track)")
 
 
-def _event(chk: _Checker, field: str, event: dict, dx: float, shortest: float) -> EventSpec:
+def _event(chk: Checker, field: str, event: dict, dx: float, shortest: float) -> EventSpec:
     chk.keys(field, event, _EVENT_KEYS)
     kind = chk.choice(f"{field}.type", event.get("type"), EVENT_TYPES)
     key = "depth" if kind == "Pothole" else "height"
@@ -408,8 +354,8 @@ def _event(chk: _Checker, field: str, event: dict, dx: float, shortest: float) -
                        "m (from the start of the road; beyond an episode's road it is not met)"))
 
 
-def _road(chk: _Checker, table: dict, episode_seconds: float) -> RoadSpec:
-    road = chk.section("road", table)
+def _road(chk: Checker, table: dict, episode_seconds: float) -> RoadSpec:
+    road = _section(chk, "road", table)
     classes = road["classes"]
     if isinstance(classes, str):
         classes = [classes]
@@ -433,8 +379,8 @@ def _road(chk: _Checker, table: dict, episode_seconds: float) -> RoadSpec:
                     events=events)
 
 
-def _actuator(chk: _Checker, table: dict) -> ActuatorSpec:
-    act = chk.section("actuator", table)
+def _actuator(chk: Checker, table: dict) -> ActuatorSpec:
+    act = _section(chk, "actuator", table)
     kind = chk.choice("actuator.type", act["type"], _ACTUATORS)
     if kind == "active":
         for key in ("c_min", "c_max"):
@@ -458,8 +404,8 @@ def _actuator(chk: _Checker, table: dict) -> ActuatorSpec:
     return ActuatorSpec(type=kind, force_limit=None, lag=None, c_min=c_min, c_max=c_max)
 
 
-def _observation(chk: _Checker, table: dict) -> ObservationSpec:
-    obs = chk.section("observation", table)
+def _observation(chk: Checker, table: dict) -> ObservationSpec:
+    obs = _section(chk, "observation", table)
     signals = obs["signals"]
     if not isinstance(signals, (list, tuple)) or not signals:
         chk.fail("observation.signals", f"must be a non-empty list drawn from {list(OBSERVATIONS)}, got {signals!r}")
@@ -476,8 +422,12 @@ def _observation(chk: _Checker, table: dict) -> ObservationSpec:
     return ObservationSpec(signals=tuple(signals), preview_distance=distance, preview_points=points, clip=clip)
 
 
-def _reward(chk: _Checker, table: dict, actuator: ActuatorSpec, limits: LimitsSpec) -> RewardSpec:
-    rew = chk.section("reward", table)
+def _reward(chk: Checker, table: dict, actuator: ActuatorSpec, limits: LimitsSpec) -> RewardSpec:
+    rew = _section(chk, "reward", table)
+    if chk.choice("reward.kind", rew["kind"], _REWARD_KINDS) == "lq":
+        return _lq_reward(chk, table, actuator)
+    if table.get("lq"):
+        chk.fail("reward.lq", "applies to kind = 'lq'")
     values = {"weighting": chk.choice("reward.weighting", rew["weighting"], _WEIGHTINGS)}
     for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "tire_load", "force", "power", "action_rate"):
         values[key] = chk.number(f"reward.{key}", rew[key], 0.0, 1e6, "(weight)")
@@ -491,15 +441,34 @@ def _reward(chk: _Checker, table: dict, actuator: ActuatorSpec, limits: LimitsSp
     return RewardSpec(**values)
 
 
-def _limits(chk: _Checker, table: dict) -> LimitsSpec:
-    lim = chk.section("limits", table)
+def _lq_reward(chk: Checker, table: dict, actuator: ActuatorSpec) -> RewardSpec:
+    """``kind = "lq"``: the weights of ``[reward.lq]`` over :data:`~vv_mujoco.control.DEFAULT_LQR_WEIGHTS`; the ride
+    terms' weights do not apply (zero)."""
+    for key in table:
+        if key not in ("kind", "lq", "weighting"):
+            chk.fail(f"reward.{key}", "applies to kind = 'ride'; with kind = 'lq' the weights are in [reward.lq]")
+    if table.get("weighting", "none") != "none":
+        chk.fail("reward.weighting", "must be 'none' with kind = 'lq' (the LQR's cost weighs the raw acceleration)")
+    if not actuator.active:
+        chk.fail("reward.kind", "'lq' needs type = 'active' actuators (the LQR's task)")
+    lq = table.get("lq", {})
+    chk.keys("reward.lq", lq, DEFAULT_LQR_WEIGHTS)
+    weights = {key: chk.number(f"reward.lq.{key}", value, 0.0, 1e12, "(cost weight)")
+               for key, value in {**DEFAULT_LQR_WEIGHTS, **lq}.items()}
+    zero = {key: 0.0 for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "travel_soft_limit", "tire_load",
+                                 "force", "power", "action_rate")}
+    return RewardSpec(kind="lq", lq=weights, weighting="none", **zero)
+
+
+def _limits(chk: Checker, table: dict) -> LimitsSpec:
+    lim = _section(chk, "limits", table)
     return LimitsSpec(bump_stop=chk.number("limits.bump_stop", lim["bump_stop"], 0.0, 1.0, "m", low_open=True),
                       terminate=chk.boolean("limits.terminate", lim["terminate"]),
                       penalty=chk.number("limits.penalty", lim["penalty"], 0.0, 1e9))
 
 
-def _timing(chk: _Checker, table: dict) -> TimingSpec:
-    tim = chk.section("timing", table)
+def _timing(chk: Checker, table: dict) -> TimingSpec:
+    tim = _section(chk, "timing", table)
     physics = chk.number("timing.physics_hz", tim["physics_hz"], 100, 20000, "Hz", integer=True)
     control = chk.number("timing.control_hz", tim["control_hz"], 1, physics, "Hz", integer=True)
     if physics % control:
@@ -515,7 +484,7 @@ def _timing(chk: _Checker, table: dict) -> TimingSpec:
 
 def validate(raw: dict, source: str = "<spec>") -> EnvConfig:
     """Validate a parsed spec (a dict as read from TOML) and return its :class:`EnvConfig`."""
-    chk = _Checker(source)
+    chk = Checker(source)
     chk.keys("", raw, _TOP_KEYS)
     spec_id = raw.get("id")
     if not isinstance(spec_id, str) or not spec_id:
