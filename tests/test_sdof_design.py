@@ -93,9 +93,13 @@ def test_mujoco_regularized_friction_follows_the_coulomb_closed_form():
     car = vv.QuarterCar(ms, mu, ks, 0.0, kt, damper=vv.Damper(friction=F0, friction_speed=vf))
     ramp, release = 0.9, 1.0  # [s]
     force = lambda t, state: np.array([-ks * 0.06 * min(t / ramp, 1.0) if t < release else 0.0])  # noqa: E731
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # the friction slope must suit the timestep (no stiff-law warning)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         sim = vv.Simulator(car, lambda x: np.zeros_like(np.asarray(x, dtype=float)), 10.0)
+    # the friction slope must suit the timestep (no stiff-law warning); the step-size guard does warn, about the
+    # near-rigid tire's 447 rad/s wheel hop, which this release barely excites
+    assert not [w for w in caught if "pre-yield slope" in str(w.message)]
+    assert [w for w in caught if "does not resolve" in str(w.message)]
     trajectory = sim.run(release + 2.5, controller=force)
     assert trajectory.in_contact.all()
     x, dt = trajectory.suspension_travel[:, 0], sim.timestep

@@ -125,16 +125,15 @@ PRESETS = (vv.presets.one_eighth_car, vv.presets.passenger_quarter_car, vv.prese
 
 @pytest.mark.slow
 @pytest.mark.parametrize("make", PRESETS, ids=lambda make: make.__name__)
-def test_presets_pass_the_guard_at_their_default_step_and_run_within_2_percent_of_dt_over_8(make):
-    """Asserts a preset at its default timestep passes the step-size guard silently, and that on a 5 cm x 1 m cosine
-    bump at 10 m/s its body displacement, body acceleration, travel and dynamic tire force stay within 2 % of their
-    peaks of the same run at dt/8 (compared at the coarse run's times)."""
+def test_presets_run_silently_at_their_default_step_and_within_2_percent_of_dt_over_8(make):
+    """Asserts a preset at its default timestep runs silently on a 5 cm x 1 m cosine bump at 10 m/s (the step-size
+    guard before the run, the flight check after it), and that its body displacement, body acceleration, travel and
+    dynamic tire force stay within 2 % of their peaks of the same run at dt/8 (compared at the coarse run's
+    times)."""
     bump = vv.roads.CosineBump(0.05, 1.0, start=2.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
         sim = vv.Simulator(make(), bump, 10.0)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", "a wheel flew", RuntimeWarning)  # the full car's: conservative (FLIGHT_LIMIT)
         coarse = sim.run(1.5)
         fine = vv.Simulator(make(), bump, 10.0, timestep=sim.timestep / 8).run(1.5)
     for name in ("body_disp", "body_accel", "suspension_travel", "tire_force"):
@@ -166,8 +165,8 @@ def test_runs_at_the_environments_step_warn_and_the_environments_do_not():
 def test_a_long_flight_is_warned_after_the_run_and_the_finer_step_it_names_lands_accurately():
     """Asserts an overdamped quarter car that flies 0.3 s off a 5 cm x 1 m cosine bump at 10 m/s passes the guard
     before the run (|lambda| dt = 0.014) and warns after it; that the warning is deserved (the dynamic tire force is
-    off the unilateral-tire ``solve_ivp`` reference by more than 2 % of its peak, at the landing); and that at the
-    timestep it names for comparison the run is silent and within 2 %."""
+    off the unilateral-tire ``solve_ivp`` reference by more than 2 % of its peak, at the landing), also at dt/2;
+    and that at the timestep it names for comparison (dt/4) the run is silent and within 2 %."""
     from vv_mujoco.plant import RESOLVED_STEP
     from vv_mujoco.reference import reference_response
 
@@ -183,6 +182,9 @@ def test_a_long_flight_is_warned_after_the_run_and_the_finer_step_it_names_lands
     with pytest.warns(RuntimeWarning, match=r"a wheel flew 0.3\d* s") as record:
         coarse = sim.run(1.5)
     assert tire_error(coarse) > 0.02
+    with pytest.warns(RuntimeWarning, match=r"a wheel flew"):
+        half = vv.Simulator(car, bump, 10.0, timestep=sim.timestep / 2).run(1.5)
+    assert tire_error(half) > 0.02
     finer = float(str(record[0].message).rsplit("timestep = ", 1)[1].split(" s")[0])
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)

@@ -58,12 +58,13 @@ presets sit at 0.04-0.07 and a bump response is a few % of its peak away from th
 ``--presets`` rows); above 0.1 the fastest mode is not resolved at all (every surveyed set off by more than 2 %, up to
 divergence)."""
 
-FLIGHT_LIMIT = 0.1
-"""Largest ``|lambda|_max^2 dt T`` a run accepts silently after a wheel flew for ``T`` seconds [-]: the lift-off
-velocity is first order in ``dt``, and its error moves the landing in proportion to the flight. Conservative: in the
-survey the one separated set below :data:`RESOLVED_STEP` that missed 2 % sat at 0.23, its landing 5.1 % of the peak
-tire force off the ``solve_ivp`` reference (2.6 % at ``dt/2``, 0.12); a third of the separated sets that passed sit
-above 0.1 too, and so does the full-car preset on a 5 cm bump at 10 m/s (0.107, within 1 %)."""
+FLIGHT_LIMIT = 0.05
+"""Largest ``sigma |lambda| dt T`` a run accepts silently after a wheel flew for ``T`` seconds [-], ``sigma`` the
+fastest decay rate ``max |Re lambda|`` and ``|lambda|`` the fastest mode of the twin: the lift-off velocity carries
+the damping's first-order error (``sigma dt``), and a flight of ``|lambda| T`` radians of the fastest mode turns it
+into a late or early landing. In the survey the one separated set below :data:`RESOLVED_STEP` that missed 2 % sat at
+0.15, its landing 5.1 % of the peak tire force off the ``solve_ivp`` reference (2.6 % at ``dt/2``, 0.073; 1.3 % at
+``dt/4``); the separated quarter cars that passed sat at 0.012 or less, the 1/8 cars (whose body flies) up to 0.28."""
 
 
 class SimulationError(RuntimeError):
@@ -117,8 +118,9 @@ class Plant:
     measured : dict
         With ``measurements``: the sensor addresses per corner of each signal of ``MEASUREMENT_SENSORS`` (the
         vertical component of the vector sensors).
-    fastest : float
-        The twin's fastest mode ``|lambda|_max`` [1/s] (the step-size guard's measure).
+    fastest, decay : float
+        The twin's fastest mode ``|lambda|_max`` and fastest decay rate ``max |Re lambda|`` [1/s] (the step-size
+        guard's measures).
     q_eq : (nq,) float
         Static equilibrium over a level road at height 0, found by Newton's method on MuJoCo's dynamics.
     static_tire_force, length_eq : (nc,) float
@@ -137,7 +139,9 @@ class Plant:
         self.model = build_model(vehicle, timestep=timestep, tire=tire, tracks=tracks, measurements=measurements,
                                  lag=lag, force_limit=force_limit, damping_range=damping_range, twin=self.twin)
         _warn_stiff_laws(self.layout.corners, self.timestep)
-        self.fastest = float(np.abs(self.twin.eigenvalues()).max())
+        eigenvalues = self.twin.eigenvalues()
+        self.fastest = float(np.abs(eigenvalues).max())
+        self.decay = float(np.abs(eigenvalues.real).max())
         _warn_unresolved(self.fastest, self.timestep, resolved_step)
         self._index()
         self.q_eq = self._equilibrium()
@@ -416,7 +420,7 @@ class Plant:
                                   f"beyond {DIVERGED:g} from equilibrium, or not finite)")
 
     def check_flights(self, in_contact: np.ndarray, airborne=None) -> np.ndarray:
-        """Warn when a wheel flew too long for the timestep: ``|lambda|_max^2 dt T > FLIGHT_LIMIT``
+        """Warn when a wheel flew too long for the timestep: ``sigma |lambda|_max dt T > FLIGHT_LIMIT``
         (:data:`FLIGHT_LIMIT`), ``T`` [s] a flight of the record ``in_contact`` (nt, nc).
 
         ``airborne`` (nc,) is each wheel's flight so far [steps] when the record continues an earlier one (a chunk
@@ -434,10 +438,11 @@ class Plant:
             longest[j] = max(longest[j], lengths.max(initial=0))
             flying[j] = lengths[-1] if lengths.size and ends[-1] == n else 0
         flight = float(longest.max(initial=0)) * self.timestep
-        measure = self.fastest ** 2 * self.timestep * flight
+        measure = self.decay * self.fastest * self.timestep * flight
         if measure > FLIGHT_LIMIT:
-            warnings.warn(f"a wheel flew {flight:.3g} s: |lambda|^2 dt T = {measure:.3g} > {FLIGHT_LIMIT:g} "
-                          f"(vv_mujoco.plant.FLIGHT_LIMIT; |lambda| = {self.fastest:.4g} 1/s, dt = "
+            warnings.warn(f"a wheel flew {flight:.3g} s: sigma |lambda| dt T = {measure:.3g} > {FLIGHT_LIMIT:g} "
+                          f"(vv_mujoco.plant.FLIGHT_LIMIT; sigma = {self.decay:.4g} 1/s, |lambda| = "
+                          f"{self.fastest:.4g} 1/s, dt = "
                           f"{self.timestep:.3g} s); the landing may be off by more than the validation bars: compare with a "
                           f"run at timestep = {self.timestep / 4:.3g} s",
                           RuntimeWarning, stacklevel=3)

@@ -3,8 +3,9 @@
 For a spec with ``reward.kind = "lq"`` the reward is minus the LQR's quadratic cost per physics step
 (:mod:`vv_mujoco.envs.reward`). On an ISO 8608 road of waviness 2 the road rate is white, so the full-state LQR on the
 twin is the optimal controller (Hrovat 1997, Automatica 33(10):1781-1817, section 4) and its expected cost, on the
-spec's band and track model, the best mean cost per step; the environment's 100 Hz zero-order hold of the force
-costs the LQR about 1 % more than that in MuJoCo (``tests/test_envs.py``).
+spec's band and track model, the best mean cost per step; with the road ahead observed the optimum is the preview
+LQR (:class:`vv_mujoco.control.PreviewLQR`). The environment's 100 Hz zero-order hold of the force costs a few
+percent more than these continuous-time optima in MuJoCo (``tests/test_envs.py``).
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
     -------
     float
         ``LQR(vehicle, reward.lq).expected_cost`` on ``RoadPSD.iso8608(road_class)`` over the spec's band, with its
-        track model (:func:`~vv_mujoco.envs.episodes.track_model`).
+        track model (:func:`~vv_mujoco.envs.episodes.track_model`); with road preview in the observation,
+        ``PreviewLQR(..., preview=observation.preview_distance, speed=speed).expected_cost`` (one-corner cars).
     """
     config = load_spec(spec)
     if config.reward.kind != "lq":
@@ -44,4 +46,7 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
     band = config.road.band
     psd = roads.RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1])
     tracks = track_model(config.road, vehicle.layout()) or "identical"
+    if config.observation.preview_points and not passive:
+        ctrl = control.PreviewLQR(vehicle, config.reward.lq, preview=config.observation.preview_distance, speed=speed)
+        return ctrl.expected_cost(psd, speed, tracks=tracks)
     return control.LQR(vehicle, config.reward.lq).expected_cost(psd, speed, passive=passive, tracks=tracks)

@@ -19,9 +19,9 @@ import numpy as np
 from .._checks import ParameterError
 
 __all__ = ["ZeroOrderHold", "ControllerPolicy", "SB3Policy", "make_policy", "as_policy", "run_episode",
-           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "load_sb3", "training_overrides"]
+           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "PreviewPolicy", "load_sb3", "training_overrides"]
 
-MODEL_POLICIES = ("passive", "skyhook", "lqr")
+MODEL_POLICIES = ("passive", "skyhook", "lqr", "preview_lqr")
 """Names of the model-based policies of :func:`make_policy`."""
 
 DEFAULT_SKYHOOK = 8.0
@@ -93,6 +93,26 @@ class ControllerPolicy:
         return env.unwrapped.step_command(self.command(env, obs))
 
 
+class PreviewPolicy(ControllerPolicy):
+    """:class:`vv_mujoco.control.PreviewLQR` over the environment's ``observation.preview_distance``, rebuilt for each
+    episode's speed and road: it looks ahead on the episode's road over the window the preview observation covers
+    (at :data:`~vv_mujoco.control.PREVIEW_POINTS` heights). One-corner cars (the quarter car)."""
+
+    def __init__(self, weights=None):
+        super().__init__(None, "preview_lqr")
+        self.weights, self._episode = weights, None
+
+    def command(self, env, obs):
+        from ..control import PreviewLQR
+
+        base = env.unwrapped
+        if self._episode is not base.episode:
+            self.controller = PreviewLQR(base.vehicle, self.weights, preview=base.config.observation.preview_distance,
+                                         speed=base.speed, road=base.road)
+            self._episode = base.episode
+        return super().command(env, obs)
+
+
 class _Passive:
     """Zero active force, or the passive damping ``cs`` of a semi-active damper."""
 
@@ -112,7 +132,8 @@ def make_policy(name: str, env, **options):
     ``skyhook``: :class:`vv_mujoco.control.Skyhook`, ``c_sky`` (default :data:`DEFAULT_SKYHOOK` x sprung mass per
     corner) in active mode, or the continuous semi-active mode within the environment's damping range. ``lqr``:
     :class:`vv_mujoco.control.LQR` with ``weights`` (default: the ``[reward.lq]`` weights of an ``lq`` reward, else
-    :data:`vv_mujoco.control.DEFAULT_LQR_WEIGHTS`), active environments only.
+    :data:`vv_mujoco.control.DEFAULT_LQR_WEIGHTS`), active environments only. ``preview_lqr``: the same weights in
+    :class:`vv_mujoco.control.PreviewLQR` over the spec's preview distance (:class:`PreviewPolicy`).
     """
     from .. import control
 
@@ -127,12 +148,14 @@ def make_policy(name: str, env, **options):
         act = base.config.actuator
         return ControllerPolicy(control.Skyhook(c_sky, mode="continuous", vehicle=vehicle, c_min=act["c_min"],
                                                 c_max=act["c_max"]), name)
-    if name == "lqr":
+    if name in ("lqr", "preview_lqr"):
         if not base.active:
-            raise ParameterError("policy 'lqr' needs an active actuator; this environment is semi-active")
+            raise ParameterError(f"policy {name!r} needs an active actuator; this environment is semi-active")
         reward = base.config.reward
-        default = reward.lq if reward.kind == "lq" else None
-        return ControllerPolicy(control.LQR(vehicle, options.get("weights", default)), name)
+        weights = options.get("weights", reward.lq if reward.kind == "lq" else None)
+        if name == "preview_lqr":
+            return PreviewPolicy(weights)
+        return ControllerPolicy(control.LQR(vehicle, weights), name)
     raise ParameterError(f"policy must be one of {list(MODEL_POLICIES)} or a path to a saved model (.zip), "
                          f"got {name!r}")
 
