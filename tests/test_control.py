@@ -12,7 +12,7 @@ import scipy.linalg
 from conftest import QUARTER_CARS
 
 import vv_mujoco as vv
-from vv_mujoco.control import LQR, Groundhook, Hybrid, Passive, PreviewLQR, Skyhook
+from vv_mujoco.control import LQR, Groundhook, Hybrid, Passive, PreviewLQR, Skyhook, tuned_hook
 
 CARS = {k: QUARTER_CARS[k] for k in ("passenger", "mathworks")}
 WEIGHTS = {"body_accel": 1.0, "suspension_travel": 1e4, "tire_deflection": 1e5, "force": 1e-8}
@@ -255,6 +255,52 @@ def test_preview_lqr_in_mujoco_meets_its_expected_cost_and_the_predicted_gain_ov
             abs(measured["preview"] / measured["lqr"] / predicted - 1), 0.01, predicted)
 
 
+@pytest.mark.parametrize("alpha", [1.0, 0.5, 0.0])
+def test_hook_velocity_gain_is_the_quarter_car_hook_law(alpha):
+    """Asserts Hybrid.velocity_gain of the quarter car is the hook law on (z_s', z_u'): u = -G (alpha z_s' - (1 -
+    alpha) z_u'), i.e. K_v = [alpha G, -(1 - alpha) G] (Goncalves & Ahmadian 2003)."""
+    gain = 1500.0
+    K = Hybrid(alpha, gain, vehicle=CARS["passenger"]).velocity_gain()
+    np.testing.assert_allclose(K, [[alpha * gain, -(1 - alpha) * gain]], rtol=1e-15, atol=1e-12)
+
+
+@pytest.mark.parametrize("car_name", list(CARS))
+def test_tuned_hooks_are_local_optima_and_no_better_than_the_lqr(car_name):
+    """Asserts the tuned skyhook, groundhook and 50/50 hybrid of each quarter car cost no more on class C at 20 m/s
+    (the LQR's cost evaluated with the hook's gain) than the same hook at 0.8x and 1.25x its gain within the searched
+    range, and no less than the LQR: no linear state feedback beats the Riccati optimum."""
+    car = CARS[car_name]
+    lqr = LQR(car, WEIGHTS)
+
+    def cost(hook):
+        return lqr.expected_cost(ISO_C, 20.0, gain=np.hstack([np.zeros((1, 2)), hook.velocity_gain()]))
+
+    for alpha in (1.0, 0.5, 0.0):
+        hook = tuned_hook(car, alpha, ISO_C, 20.0, weights=WEIGHTS)
+        best = cost(hook)
+        for factor in (0.8, 1.25):
+            if 10.0 <= factor * hook.gain[0] <= 1e6:  # within the searched range (its lower end for the groundhook)
+                assert best <= cost(Hybrid(alpha, factor * hook.gain, vehicle=car)) * (1 + 1e-9)
+        assert best >= lqr.expected_cost(ISO_C, 20.0)
+
+
+@pytest.mark.slow
+def test_tuned_skyhook_cost_in_mujoco_matches_its_expected_cost(measure):
+    """Asserts the MuJoCo closed loop of the tuned skyhook over one 500 m period of a class C road at 20 m/s (as the
+    LQR test above) has a time-averaged cost within 2 % of the cost the twin predicts for its gain."""
+    car, length, speed, settle = CARS["passenger"], 500.0, 20.0, 5.0
+    lqr = LQR(car, WEIGHTS)
+    hook = tuned_hook(car, 1.0, ISO_C, speed, weights=WEIGHTS)
+    traj = vv.Simulator(car, Periodic(ISO_C.sample(length, 0.01, seed=0)), speed).run(settle + length / speed,
+                                                                                        controller=hook)
+    keep = traj.t >= settle - 1e-9
+    series = {"body_accel": traj.body_accel, "suspension_travel": traj.suspension_travel[:, 0],
+              "tire_deflection": traj.output("tire_force") / car.kt, "force": traj.actuator_force[:, 0]}
+    measured = sum(lqr.term_weights[n] * np.mean(v[keep] ** 2) for n, v in series.items())
+    expected = lqr.expected_cost(ISO_C, speed, gain=np.hstack([np.zeros((1, 2)), hook.velocity_gain()]))
+    measure("tuned skyhook cost in MuJoCo vs its expected cost, rel. error", abs(measured / expected - 1), 0.02)
+
+
 def test_full_car_lqr_is_stabilizing_with_the_optimal_warp_feedforward():
     """Asserts for the full car: Riccati residual < 1e-9, a stable closed loop, a road feedforward equal to the
     small-discount LQR with the road heights as states (to 1e-4), a lower expected cost than passive on delayed
@@ -485,6 +531,11 @@ def test_controller_calls_take_microseconds():
     (lambda car: PreviewLQR(car, preview=1.0, speed=20.0, points=1), r"points must be an int >= 2"),
     (lambda car: PreviewLQR(car, preview=1.0, speed=20.0).expected_cost(ISO_C, 10.0), r"the design speed 20 m/s"),
     (lambda car: PreviewLQR(car, preview=1.0, speed=20.0)(0.0, FakeState()), r"built without a road"),
+    (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain=np.zeros((1, 3))), r"gain must be a finite array"),
+    (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain=np.zeros((1, 4)), passive=True),
+     r"either passive=True or a gain"),
+    (lambda car: Skyhook(1000.0).velocity_gain(), r"velocity_gain\(\) needs the active mode and a vehicle"),
+    (lambda car: tuned_hook(car, 1.0, ISO_C, 20.0, gain_bounds=(10.0, 1.0)), r"gain_bounds bounds must be increasing"),
 ])
 def test_bad_controller_inputs_raise_parameter_error(make, match):
     """Asserts invalid gains, alpha, modes, damping ranges, weights and roads raise ParameterError naming them."""

@@ -560,3 +560,34 @@ def test_out_of_range_reset_options_and_commands_are_refused_on_every_id(env_id)
     obs, reward, *_ = env.step(np.zeros(env.action_space.shape, np.float32))
     assert np.isfinite(obs).all() and np.isfinite(reward)
     env.close()
+
+
+@pytest.mark.slow
+def test_benchmark_scores_the_lqr_near_the_optimum_and_above_the_tuned_skyhook():
+    """Asserts envs.benchmark.score on QuarterCarActiveLQ-v0 (class C, 20 m/s, three held-out 20 s roads): the passive
+    car scores exactly 0; the LQR, optimal among linear state feedbacks, scores above the tuned skyhook (a linear
+    state feedback too) and reaches 85-105 % of the optimal improvement; every linear baseline's measured cost is
+    within 5 % of the twin's expected cost for its gain (one realization of 18 s per road)."""
+    from vv_mujoco.envs.benchmark import score
+
+    rows = {r.policy: r for r in score("vv_mujoco/QuarterCarActiveLQ-v0", seeds=3, episode_seconds=20.0,
+                                       classes=["C"], speeds=[20.0])}
+    assert rows["passive"].fraction == 0.0
+    assert rows["lqr"].fraction > rows["skyhook"].fraction
+    assert 0.85 <= rows["lqr"].fraction <= 1.05
+    for name in ("passive", "skyhook", "hybrid", "groundhook", "lqr"):
+        assert rows[name].cost == pytest.approx(rows[name].expected, rel=0.05), name
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(seeds=1), r"seeds must be an int >= 2"),
+    (dict(episode_seconds=1.0), r"episode_seconds must exceed SKIP_SECONDS"),
+    (dict(classes=["E"]), r"classes must be a non-empty subset of the suite's \['B', 'C'\]"),
+    (dict(suite="rough"), r"suite must be one of"),
+])
+def test_benchmark_refuses_bad_settings(kwargs, match):
+    """Asserts envs.benchmark.score names the setting it refuses and what is allowed."""
+    from vv_mujoco.envs.benchmark import score
+
+    with pytest.raises(vv.ParameterError, match=match):
+        score("vv_mujoco/QuarterCarActiveLQ-v0", **kwargs)

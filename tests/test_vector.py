@@ -18,7 +18,8 @@ def _compare(a, b, where):
 
 
 @pytest.mark.parametrize("env_id", ["vv_mujoco/QuarterCarActive-v0", "vv_mujoco/FullCarActive-v0",
-                                    "vv_mujoco/QuarterCarSemiActive-v0"])
+                                    "vv_mujoco/QuarterCarSemiActive-v0", "vv_mujoco/QuarterCarActivePreview-v0",
+                                    "vv_mujoco/FullCarActiveLQ-v0"])
 def test_native_vector_env_is_bit_identical_to_a_sync_vector_env_across_autoresets(env_id):
     """Asserts make_vec(id, 3) gives the same observations, rewards, terminations, truncations and step infos as a
     SyncVectorEnv of three gym.make(id), bit for bit, over 1100 steps that cross an episode end (next-step

@@ -62,9 +62,10 @@ FLIGHT_LIMIT = 0.05
 """Largest ``sigma |lambda| dt T`` a run accepts silently after a wheel flew for ``T`` seconds [-], ``sigma`` the
 fastest decay rate ``max |Re lambda|`` and ``|lambda|`` the fastest mode of the twin: the lift-off velocity carries
 the damping's first-order error (``sigma dt``), and a flight of ``|lambda| T`` radians of the fastest mode turns it
-into a late or early landing. In the survey the one separated set below :data:`RESOLVED_STEP` that missed 2 % sat at
-0.15, its landing 5.1 % of the peak tire force off the ``solve_ivp`` reference (2.6 % at ``dt/2``, 0.073; 1.3 % at
-``dt/4``); the separated quarter cars that passed sat at 0.012 or less, the 1/8 cars (whose body flies) up to 0.28."""
+into a late or early landing. The overdamped quarter car of ``tests/test_sim.py`` sits at 0.15 after its 0.3 s
+flight at 0.25 ms, and lands more than 2 % of the peak tire force off the ``solve_ivp`` reference, also at ``dt/2``
+(0.073); at ``dt/4`` it is silent and within 2 %. ``scripts/step_size_survey.py`` counts the runs both checks let
+through (the README's table)."""
 
 
 class SimulationError(RuntimeError):
@@ -442,9 +443,8 @@ class Plant:
         if measure > FLIGHT_LIMIT:
             warnings.warn(f"a wheel flew {flight:.3g} s: sigma |lambda| dt T = {measure:.3g} > {FLIGHT_LIMIT:g} "
                           f"(vv_mujoco.plant.FLIGHT_LIMIT; sigma = {self.decay:.4g} 1/s, |lambda| = "
-                          f"{self.fastest:.4g} 1/s, dt = "
-                          f"{self.timestep:.3g} s); the landing may be off by more than the validation bars: compare with a "
-                          f"run at timestep = {self.timestep / 4:.3g} s",
+                          f"{self.fastest:.4g} 1/s, dt = {self.timestep:.3g} s); the landing may be off by more "
+                          f"than the validation bars: compare with a run at timestep = {self.timestep / 4:.3g} s",
                           RuntimeWarning, stacklevel=3)
         return flying
 

@@ -12,11 +12,13 @@ imports MuJoCo.
   (:class:`~vv_mujoco.linear.LinearModel`) with the road as a disturbance, and its expected cost on ISO 8608 roads.
 * :mod:`~vv_mujoco.control.preview`: :class:`PreviewLQR`, the optimal preview controller (the LQR plus a feedforward
   of the road ahead) of a one-corner car, and its expected cost.
+* :mod:`~vv_mujoco.control.tuning`: :func:`tuned_hook`, the hook gain that minimizes the LQR's cost on the twin.
 """
 
 from .hooks import MODES, Groundhook, Hybrid, Passive, Skyhook
 from .lqr import DEFAULT_LQR_WEIGHTS, LQR
 from .preview import PREVIEW_POINTS, PreviewLQR
+from .tuning import tuned_hook
 
 __all__ = ["DEFAULT_LQR_WEIGHTS", "LQR", "MODES", "PREVIEW_POINTS", "Groundhook", "Hybrid", "Passive", "PreviewLQR",
-           "Skyhook"]
+           "Skyhook", "tuned_hook"]

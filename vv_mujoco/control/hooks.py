@@ -190,6 +190,16 @@ class Hybrid:
         if self.semi_active:
             self._cmin, self._cmax, self._cs = self.c_min.tolist(), self.c_max.tolist(), self.cs.tolist()
 
+    def velocity_gain(self) -> np.ndarray:
+        """The ideal active law as linear feedback on the twin's rates, ``u = -K_v qdot``, with
+        ``K_v = diag(alpha G) V_b - diag((1 - alpha) G) V_w`` (nc, nq) [N s/m, N s/rad], ``V_b`` and ``V_w`` the
+        maps from ``qdot`` to the body-corner and wheel velocities (active mode, built with a vehicle with wheels)."""
+        if self.semi_active or self._kin is None or self._kin.needs_road_rate:
+            raise ParameterError("velocity_gain() needs the active mode and a vehicle with wheels (vehicle=...)")
+        nc = self._kin.nc
+        sky, gnd = self.alpha * self.gain, (1.0 - self.alpha) * self.gain
+        return sky[:, None] * self._kin.velocity[:nc] - gnd[:, None] * self._kin.velocity[nc:2 * nc]
+
     # ------------------------------------------------------------------------------------------------ control law
     def _velocities(self, state) -> list:
         v = _state_velocities(self._kin, state)

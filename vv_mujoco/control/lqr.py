@@ -226,7 +226,7 @@ class LQR:
         return float(np.abs(res).max() / np.abs(self.Q).max())
 
     # ------------------------------------------------------------------------------------------- expected cost
-    def expected_cost(self, road, speed: float, *, passive: bool = False, tracks="identical",
+    def expected_cost(self, road, speed: float, *, passive: bool = False, gain=None, tracks="identical",
                       method: str = "auto") -> float:
         """Expected cost rate ``J = E[sum_i w_i y_i^2 + sum_j w_u,j u_j^2]`` on a stationary random road.
 
@@ -238,6 +238,9 @@ class LQR:
             Forward speed [m/s], > 0.
         passive : bool
             False: the closed loop with this LQR. True: the passive car (u = 0) under the same cost.
+        gain : array_like, optional
+            Another linear state feedback ``u = -gain xi`` (nc, 2 nq) on :attr:`states` to evaluate under this cost
+            instead (e.g. a hook's ``[0, K_v]``, :meth:`Hybrid.velocity_gain <vv_mujoco.control.Hybrid.velocity_gain>`).
         tracks : "identical", "independent", float or callable
             Right track relative to the left, as in :meth:`LinearModel.rms <vv_mujoco.linear.LinearModel.rms>`.
         method : {"auto", "lyapunov", "spectral"}
@@ -254,18 +257,25 @@ class LQR:
         float
             J [m^2/s^4].
         """
-        ms = self.expected_mean_squares(road, speed, passive=passive, tracks=tracks, method=method)
+        ms = self.expected_mean_squares(road, speed, passive=passive, gain=gain, tracks=tracks, method=method)
         return float(sum(self.term_weights[n] * v for n, v in ms.items()))
 
-    def expected_mean_squares(self, road, speed: float, *, passive: bool = False, tracks="identical",
+    def expected_mean_squares(self, road, speed: float, *, passive: bool = False, gain=None, tracks="identical",
                               method: str = "auto") -> dict:
         """Mean square ``E[y^2]`` of every weighted term (:attr:`terms`), in the term's unit squared.
 
         Same arguments as :meth:`expected_cost`, which is ``sum(term_weights[n] * E[y_n^2])``.
         """
         speed = positive("speed", speed, "m/s")
-        K = np.zeros_like(self.gain) if passive else self.gain
-        Kr = np.zeros_like(self.road_gain) if passive else self.road_gain
+        K, Kr = (np.zeros_like(self.gain), np.zeros_like(self.road_gain)) if passive else (self.gain, self.road_gain)
+        if gain is not None:
+            if passive:
+                raise ParameterError("give either passive=True or a gain, not both")
+            K = np.asarray(gain, dtype=float)
+            if K.shape != self.gain.shape or not np.isfinite(K).all():
+                raise ParameterError(f"gain must be a finite array of shape {self.gain.shape} on the states "
+                                     f"{self.states}, got shape {K.shape}")
+            Kr = np.zeros_like(self.road_gain)
         closed = self.design.with_feedback(K, Kr, self.terms[len(self.design.outputs):])
         return response.mean_squares(closed, road, self.linear.layout, speed, tracks=tracks, method=method)
 

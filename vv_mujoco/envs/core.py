@@ -311,10 +311,11 @@ class Cars:
 
     def _observe(self, cars, Z: np.ndarray, state: np.ndarray, work: dict) -> None:
         """Write the observations of ``cars`` (a slice or indices) from the period's last signal row and state."""
-        k = self.k[cars]
+        rows = np.arange(self.n)[cars]  # paired with each car's own step (a slice beside an index would broadcast)
+        k = self.k[rows]
         self.observation.build(self.obs, cars, work["raw"][:Z.shape[0]], Z, state, self.obs_offsets[cars],
-                               speed=self.speed[cars], action=self.action[cars], road=self.road_now[cars, k],
-                               preview=self.preview[cars, k],
+                               speed=self.speed[cars], action=self.action[cars], road=self.road_now[rows, k],
+                               preview=self.preview[rows, k],
                                filter=self.fbuf[cars, self.fs:] if self.filter is not None else None)
 
     # --------------------------------------------------------------------------------------------------- records
