@@ -24,9 +24,10 @@ from vv_mujoco.envs.policies import as_policy
 
 
 def main(argv=None) -> int:
-    lq_ids = [i for i in registered_ids() if "ActiveLQ" in i]
+    lq_ids = [i for i in registered_ids() if "ActiveLQ" in i and "Measured" not in i]  # measured: same baselines
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--ids", nargs="+", default=lq_ids, help="lq task ids (default: all of them)")
+    parser.add_argument("--ids", nargs="+", default=lq_ids,
+                        help="lq task ids (default: all but the ...LQMeasured-v0 ones, whose baselines are the same)")
     parser.add_argument("--seeds", type=int, default=5, help="held-out roads per condition (default 5)")
     parser.add_argument("--episode-seconds", type=float, default=10.0, help="episode length [s] (default 10)")
     parser.add_argument("--policy", action="append", default=[], metavar="NAME=PATH.zip",

@@ -191,7 +191,7 @@ def test_lqr_average_cost_matches_the_analytic_lqr_cost(measure):
 
 
 LQ_IDS = [i for i in IDS if "ActiveLQ" in i]  # the lq tasks; without preview, their optimum is the LQR
-FULL_STATE_LQ_IDS = [i for i in LQ_IDS if "Preview" not in i]
+FULL_STATE_LQ_IDS = [i for i in LQ_IDS if "Preview" not in i and "Measured" not in i]
 
 
 @pytest.mark.parametrize("env_id", LQ_IDS)

@@ -21,8 +21,8 @@ it has zero mean. Its expected cost is the LQR's less what the preview buys,
 
 ``A_c W_\infty + W_\infty A_c^T + B R^{-1} B^T = 0`` and ``q = 2 pi^2 n0^2 Gd(n0) v`` the road rate's two-sided
 intensity [m^2/s]: it falls with ``tau`` and levels off once ``tau`` exceeds the closed loop's time constants.
-:meth:`PreviewLQR.expected_cost` evaluates it on any :class:`~vv_mujoco.roads.RoadPSD` (band limits, any waviness)
-by integrating the closed loop's frequency response, with the preview as the factor
+:meth:`PreviewLQR.expected_cost <vv_mujoco.control.LQR.expected_cost>` evaluates it on any
+:class:`~vv_mujoco.roads.RoadPSD` (band limits, any waviness) by integrating the closed loop's frequency response, with the preview as the factor
 ``Phi(w) = (i w I + A_c^T)^-1 (e^{i w tau} e^{A_c^T tau} - I) P B_w``.
 
 The law is applied to heights: by parts, ``R^-1 B^T v = g(tau) h(tau) - integral_0^tau g'(s) h(s) ds`` with the
@@ -136,32 +136,25 @@ class PreviewLQR(LQR):
         return super().__call__(t, state) - self.preview_gain @ (z[:, 0] - z[0, 0])
 
     # ------------------------------------------------------------------------------------------- expected cost
-    def expected_cost(self, road, speed: float, *, passive: bool = False, tracks="identical",
-                      method: str = "spectral") -> float:
-        """Expected cost rate ``J(tau)`` [m^2/s^4] on a stationary random road at the design speed.
+    def expected_mean_squares(self, road, speed: float, *, passive: bool = False, gain=None, tracks="identical",
+                              method: str = "auto") -> dict:
+        """Mean square of every weighted term under the preview law on a stationary random road at the design speed
+        (:meth:`expected_cost <vv_mujoco.control.LQR.expected_cost>` sums them with the weights).
 
-        Parameters
-        ----------
-        road : RoadPSD
-            Road displacement PSD (band limits and any waviness: the closed loop's spectrum is integrated).
-        speed : float
-            Forward speed [m/s]: the design speed (the preview time is a distance over it).
-        passive : bool
-            True: the passive car under the same cost (no preview involved).
-        tracks, method
-            As for :meth:`LQR.expected_cost <vv_mujoco.control.LQR.expected_cost>`; with preview only
-            ``"spectral"`` applies (:meth:`white_road_cost` is the closed form).
+        The closed loop's spectrum is integrated (band limits and any waviness; ``method`` ``"auto"`` or
+        ``"spectral"``; :meth:`white_road_cost` is the closed form). ``passive=True`` or a ``gain`` evaluate the
+        passive car or that state feedback without preview, as :class:`~vv_mujoco.control.LQR` does.
         """
-        if passive:
-            return super().expected_cost(road, speed, passive=True, tracks=tracks, method=method)
+        if passive or gain is not None:
+            return super().expected_mean_squares(road, speed, passive=passive, gain=gain, tracks=tracks,
+                                                 method=method)
         if positive("speed", speed, "m/s") != self.speed:
             raise ParameterError(f"speed must be the design speed {self.speed:g} m/s (the preview time is "
                                  f"preview / speed), got {speed!r}")
-        if method != "spectral":
-            raise ParameterError(f"method must be 'spectral' for the preview controller, got {method!r}")
-        ms = response.mean_squares(_PreviewLoop(self), road, self.linear.layout, speed, tracks=tracks,
-                                   method="spectral")
-        return float(sum(self.term_weights[n] * v for n, v in ms.items()))
+        if method not in ("auto", "spectral"):
+            raise ParameterError(f"method must be 'auto' or 'spectral' for the preview law, got {method!r}")
+        return response.mean_squares(_PreviewLoop(self), road, self.linear.layout, speed, tracks=tracks,
+                                     method="spectral")
 
     def white_road_cost(self, road) -> float:
         """``J(tau) = J(0) - q (P B_w)^T W(tau) P B_w`` [m^2/s^4] on an ISO 8608 road of waviness 2 without band
@@ -176,8 +169,8 @@ class PreviewLQR(LQR):
         W_inf = scipy.linalg.solve_continuous_lyapunov(Ac, -drive)
         E = scipy.linalg.expm(Ac * self.tau)
         W = W_inf - E @ W_inf @ E.T
-        blind = super().expected_cost(road, self.speed, method="lyapunov")
-        return blind - q * float(np.trace(S.T @ W @ S))
+        blind = super().expected_mean_squares(road, self.speed, method="lyapunov")
+        return sum(self.term_weights[n] * v for n, v in blind.items()) - q * float(np.trace(S.T @ W @ S))
 
 
 class _PreviewLoop:

@@ -1,6 +1,6 @@
 """The active-suspension benchmark: controllers scored on the linear-quadratic tasks against the task's optimum.
 
-On an ``lq`` task (``reward.kind = "lq"``, the ``...LQ-v0`` ids) the mean cost per step of a policy is an estimate
+On an ``lq`` task (``reward.kind = "lq"``, the ``...ActiveLQ*-v0`` ids) the mean cost per step of a policy is an estimate
 of its expected quadratic cost ``J``, and the task's optimum ``J_opt`` is known
 (:func:`~vv_mujoco.envs.optimum.lq_optimum`: the LQR, or the preview LQR when the road ahead is observed). A policy is
 scored by the **fraction of the optimal improvement** it reaches over the passive car on the same roads,

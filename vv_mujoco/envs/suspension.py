@@ -62,7 +62,7 @@ the sum of these terms (each in ``info`` as ``reward_<term>``, all <= 0):
 | ``action_rate`` | ``-w_action_rate mean_c (a - a_prev)^2``, the change of the action since the previous control step (a smoothness cost against chattering) |
 | ``penalty`` | ``-penalty`` in a step where ``abs(travel) > limits.bump_stop`` at some physics step (a bump-stop strike); when the episode terminates (strike with ``limits.terminate``, or divergence) ``-penalty * (1 + steps left)``, as if the strike lasted to the episode's end, so ending an episode early never pays |
 
-With ``reward.kind = "lq"`` (the ``...LQ-v0`` ids) the terms are instead those of the LQR's quadratic cost per
+With ``reward.kind = "lq"`` (the ``...ActiveLQ*-v0`` ids) the terms are instead those of the LQR's quadratic cost per
 physics step, summed over the corners (:mod:`vv_mujoco.envs.reward`), and the task's optimum is known
 (:func:`vv_mujoco.envs.optimum.lq_optimum`; :mod:`vv_mujoco.envs.benchmark` scores policies against it).
 
