@@ -15,9 +15,13 @@ import dataclasses
 import json
 import math
 import platform
+import sys
 import time
 from pathlib import Path
 
+import gymnasium as gym
+
+from vv_mujoco import ParameterError
 from vv_mujoco.envs import registered_ids
 from vv_mujoco.envs.benchmark import score
 from vv_mujoco.envs.policies import as_policy
@@ -34,12 +38,21 @@ def main(argv=None) -> int:
                         help="also score a saved SB3 model (trained on the task)")
     parser.add_argument("--out", default="results/suspension_benchmark.json")
     args = parser.parse_args(argv)
+    policies = [p.split("=", 1) for p in args.policy]
+    if any(len(p) != 2 for p in policies):
+        parser.error(f"--policy takes NAME=PATH.zip, got {args.policy}")
+    try:
+        return run(args, policies)
+    except (ParameterError, FileNotFoundError, gym.error.Error) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+
+
+def run(args, policies) -> int:
     rows, start = [], time.perf_counter()
     for env_id in args.ids:
-        import gymnasium as gym
-
         env = gym.make(env_id)
-        extra = {name: as_policy(path, env) for name, path in (p.split("=", 1) for p in args.policy)}
+        extra = {name: as_policy(path, env) for name, path in policies}
         print(f"{env_id}\n  {'class':5s} {'speed':>5s} {'policy':12s} {'cost':>9s} {'+-95%':>8s} {'twin':>9s} "
               f"{'fraction':>8s} {'+-95%':>6s}")
 

@@ -5,6 +5,7 @@ twin's RMS, and MuJoCo runs over sine and ISO 8608 roads.
 
 import dataclasses
 import timeit
+import warnings
 
 import numpy as np
 import pytest
@@ -276,12 +277,24 @@ def test_tuned_hooks_are_local_optima_and_no_better_than_the_lqr(car_name):
         return lqr.expected_cost(ISO_C, 20.0, gain=np.hstack([np.zeros((1, 2)), hook.velocity_gain()]))
 
     for alpha in (1.0, 0.5, 0.0):
-        hook = tuned_hook(car, alpha, ISO_C, 20.0, weights=WEIGHTS)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # a groundhook may end at the lowest gain (tested below)
+            hook = tuned_hook(car, alpha, ISO_C, 20.0, weights=WEIGHTS)
         best = cost(hook)
         for factor in (0.8, 1.25):
             if 10.0 <= factor * hook.gain[0] <= 1e6:  # within the searched range (its lower end for the groundhook)
                 assert best <= cost(Hybrid(alpha, factor * hook.gain, vehicle=car)) * (1 + 1e-9)
         assert best >= lqr.expected_cost(ISO_C, 20.0)
+
+
+def test_a_tuned_hook_at_the_end_of_its_range_warns_and_no_stable_gain_raises():
+    """Asserts the passenger car's groundhook, whose cost falls toward zero gain, warns that it sits at the lowest gain
+    searched; and that a groundhook range with no stable gain on the Golden Car (1 kg body: a 1e5-1e6 N s/m
+    groundhook lifts it unstably) raises instead of returning an unstable hook."""
+    with pytest.warns(RuntimeWarning, match=r"sits at the end 10 N s/m of gain_bounds"):
+        tuned_hook(CARS["passenger"], 0.0, ISO_C, 20.0, weights=WEIGHTS)
+    with pytest.raises(vv.ParameterError, match=r"no hook gain in gain_bounds = \[100000, 1e\+06\] N s/m"):
+        tuned_hook(vv.presets.golden_car(), 0.0, ISO_C, 20.0, gain_bounds=(1e5, 1e6))
 
 
 @pytest.mark.slow
@@ -531,11 +544,17 @@ def test_controller_calls_take_microseconds():
     (lambda car: PreviewLQR(car, preview=1.0, speed=20.0, points=1), r"points must be an int >= 2"),
     (lambda car: PreviewLQR(car, preview=1.0, speed=20.0).expected_cost(ISO_C, 10.0), r"the design speed 20 m/s"),
     (lambda car: PreviewLQR(car, preview=1.0, speed=20.0)(0.0, FakeState()), r"built without a road"),
-    (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain=np.zeros((1, 3))), r"gain must be a finite array"),
+    (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain=np.zeros((1, 3))), r"gain must have shape \(1, 4\)"),
+    (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain="skyhook"), r"gain must be a 2-D array"),
+    (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain=[[np.nan, 0, 0, 0]]), r"gain\[0, 0\] must be"),
     (lambda car: LQR(car, WEIGHTS).expected_cost(ISO_C, 20.0, gain=np.zeros((1, 4)), passive=True),
      r"either passive=True or a gain"),
     (lambda car: Skyhook(1000.0).velocity_gain(), r"velocity_gain\(\) needs the active mode and a vehicle"),
     (lambda car: tuned_hook(car, 1.0, ISO_C, 20.0, gain_bounds=(10.0, 1.0)), r"gain_bounds bounds must be increasing"),
+    (lambda car: tuned_hook(car, 1.0, ISO_C, 20.0, gain_bounds=5), r"gain_bounds must be a \(low, high\) pair"),
+    (lambda car: tuned_hook(car, 1.0, "C", 20.0), r"road must be a vv_mujoco.RoadPSD"),
+    (lambda car: tuned_hook(car, 1.0, ISO_C, -20.0), r"speed must be a finite number > 0 m/s"),
+    (lambda car: tuned_hook(vv.presets.one_eighth_car(), 1.0, ISO_C, 20.0), r"a vehicle with wheels"),
 ])
 def test_bad_controller_inputs_raise_parameter_error(make, match):
     """Asserts invalid gains, alpha, modes, damping ranges, weights and roads raise ParameterError naming them."""

@@ -491,6 +491,9 @@ def test_user_spec_file_and_vehicle_randomization(tmp_path):
     ({"reward": {"kind": "lq", "lq": {"force": -1.0}}}, r"reward.lq.force must be a number in \[0, 1e\+12\]"),
     ({"reward": {"kind": "lq"}, "actuator": {"type": "semi_active", "c_min": 100.0, "c_max": 3000.0}},
      r"reward.kind 'lq' needs type = 'active'"),
+    ({"reward": {"kind": "lq", "lq": {k: 0.0 for k in vv.control.DEFAULT_LQR_WEIGHTS}}}, r"reward.lq needs a weight > 0"),
+    ({"vehicle": {"preset": "jazar_full_car"}, "reward": {"kind": "lq", "lq": {"force": 0.0}}},
+     r"reward.lq has no LQR on this vehicle: .*give 'force' a weight > 0"),
 ])
 def test_spec_errors_name_the_field_and_the_allowed_range(table, match):
     """Asserts malformed specs raise SpecError naming the field and what is allowed."""
@@ -591,3 +594,26 @@ def test_benchmark_refuses_bad_settings(kwargs, match):
 
     with pytest.raises(vv.ParameterError, match=match):
         score("vv_mujoco/QuarterCarActiveLQ-v0", **kwargs)
+
+
+@pytest.mark.parametrize("override, field", [({"actuator": {"lag": 0.02}}, "actuator.lag"),
+                                             ({"limits": {"penalty": 10.0}}, "limits.penalty"),
+                                             ({"vehicle": {"randomize": {"ms": 0.1}}}, "vehicle.randomize")])
+def test_lq_optimum_refuses_a_task_that_is_not_the_linear_one(override, field):
+    """Asserts lq_optimum names the spec field that makes the task other than the linear one it is the optimum of,
+    and accepts a registered id."""
+    from vv_mujoco.envs.optimum import lq_optimum
+
+    assert lq_optimum("vv_mujoco/QuarterCarActiveLQ-v0", "C", 20.0) > 0
+    with pytest.raises(vv.ParameterError, match=rf"{field} = .* makes it another"):
+        lq_optimum(load_spec("quarter_car_active_lq", overrides=override), "C", 20.0)
+
+
+def test_preview_lqr_policy_is_refused_where_it_cannot_apply():
+    """Asserts make_policy('preview_lqr') refuses a task without road preview and a multi-corner car, and unknown
+    policy options, naming them."""
+    for env_id in ("vv_mujoco/QuarterCarActiveLQ-v0", "vv_mujoco/FullCarActiveLQ-v0"):
+        with pytest.raises(vv.ParameterError, match=r"policy 'preview_lqr' needs a one-corner car"):
+            make_policy("preview_lqr", gym.make(env_id))
+    with pytest.raises(vv.ParameterError, match=r"policy 'skyhook' takes the options \['c_sky'\], got \['csky'\]"):
+        make_policy("skyhook", gym.make("vv_mujoco/QuarterCarActive-v0"), csky=5.0)

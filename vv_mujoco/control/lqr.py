@@ -18,7 +18,7 @@ import numpy as np
 import scipy.linalg
 
 from .. import response
-from .._checks import ParameterError, nonnegative, positive, shown
+from .._checks import ParameterError, array, nonnegative, positive, shown
 from ..linear import LinearModel
 from ..params import element, split_element
 
@@ -271,10 +271,10 @@ class LQR:
         if gain is not None:
             if passive:
                 raise ParameterError("give either passive=True or a gain, not both")
-            K = np.asarray(gain, dtype=float)
-            if K.shape != self.gain.shape or not np.isfinite(K).all():
-                raise ParameterError(f"gain must be a finite array of shape {self.gain.shape} on the states "
-                                     f"{self.states}, got shape {K.shape}")
+            K = array("gain", gain, "[N/m, N/rad, N s/m, N s/rad]", ndims=(2,))
+            if K.shape != self.gain.shape:
+                raise ParameterError(f"gain must have shape {self.gain.shape} (forces x the states {self.states}), "
+                                     f"got shape {K.shape}")
             Kr = np.zeros_like(self.road_gain)
         closed = self.design.with_feedback(K, Kr, self.terms[len(self.design.outputs):])
         return response.mean_squares(closed, road, self.linear.layout, speed, tracks=tracks, method=method)

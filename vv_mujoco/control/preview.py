@@ -37,6 +37,8 @@ J. Sound Vib. 146(1):93-110; Hrovat (1997), Automatica 33(10):1781-1817, section
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.linalg
 
@@ -73,9 +75,10 @@ class PreviewLQR(LQR):
 
     Notes
     -----
-    The weighted outputs must not feed the road rate straight through (the white road rate would give them an
-    unbounded variance): not the tire force of a damped tire, nor the 1/8 car's body acceleration. Cars with several
-    corners, whose rear wheels are previewed by the front ones, are not covered.
+    The weighted outputs must not feed the road height or rate straight through (the white road rate would give them
+    an unbounded variance): not the tire force of a damped tire, the 1/8 car's body acceleration (so the 1/8 car needs
+    weights without it), or absolute displacements. The controller is built for one speed: run it at that speed.
+    Cars with several corners, whose rear wheels are previewed by the front ones, are not covered.
 
     Attributes
     ----------
@@ -102,8 +105,10 @@ class PreviewLQR(LQR):
                                  f"{type(vehicle).__name__} with {self.nc} corners")
         feed = np.abs(self.design.Dv).max(initial=0.0) + np.abs(self.design.Dr).max(initial=0.0)
         if feed > 0.0:
-            raise ParameterError("PreviewLQR needs weighted outputs that the road rate does not feed straight through "
-                                 "(not the tire force of a damped tire, nor the 1/8 car's body acceleration)")
+            raise ParameterError("PreviewLQR needs weighted outputs that the road height and rate do not feed straight "
+                                 "through (not the tire force of a damped tire, the 1/8 car's body acceleration, or "
+                                 "absolute displacements such as body_disp); weigh travel, tire deflection and "
+                                 "accelerations")
         self.speed = positive("speed", speed, "m/s")
         self.tau = nonnegative("preview", preview, "m") / self.speed
         if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 2:
@@ -148,7 +153,7 @@ class PreviewLQR(LQR):
         if passive or gain is not None:
             return super().expected_mean_squares(road, speed, passive=passive, gain=gain, tracks=tracks,
                                                  method=method)
-        if positive("speed", speed, "m/s") != self.speed:
+        if not math.isclose(positive("speed", speed, "m/s"), self.speed, rel_tol=1e-9):
             raise ParameterError(f"speed must be the design speed {self.speed:g} m/s (the preview time is "
                                  f"preview / speed), got {speed!r}")
         if method not in ("auto", "spectral"):

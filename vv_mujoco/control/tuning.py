@@ -11,6 +11,7 @@ from below (Hrovat 1997, Automatica 33(10):1781-1817, compares skyhook with the 
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -46,20 +47,49 @@ def tuned_hook(vehicle, alpha: float, road, speed: float, *, weights=None, track
     Returns
     -------
     Hybrid
-        The tuned hook (active mode, built with ``vehicle``). Gains that leave a mode unstable count as infinitely
-        costly. The optimum may sit at an end of ``gain_bounds``: a groundhook whose tire damping costs more than it
-        saves ends at the lowest gain, nearly the passive car.
+        The tuned hook (active mode, built with ``vehicle``). Gains that leave a closed-loop mode unstable count as
+        infinitely costly.
+
+    Raises
+    ------
+    ParameterError
+        For a bad vehicle (no wheels), road, speed or tracks (checked on the passive car first), or when no gain in
+        ``gain_bounds`` gives a stable closed loop.
+
+    Warns
+    -----
+    RuntimeWarning
+        When the optimum sits at an end of ``gain_bounds`` (a groundhook whose tire damping costs more than it saves
+        ends at the lowest gain, nearly the passive car): the range may be too narrow for the car.
     """
-    lo, hi = interval("gain_bounds", gain_bounds, "N s/m")
+    Hybrid(alpha, 1.0, vehicle=vehicle).velocity_gain()  # the blend, and a car with wheels
+    lo, hi = interval("gain_bounds", _pair(gain_bounds), "N s/m")
     lqr = LQR(vehicle, weights)
+    lqr.expected_cost(road, speed, passive=True, tracks=tracks)  # the road, speed and tracks
     rest = np.zeros((lqr.nc, lqr.nq))
 
-    def cost(log_gain: float) -> float:
-        hook = Hybrid(alpha, math.exp(log_gain), vehicle=vehicle)
-        try:
-            return lqr.expected_cost(road, speed, gain=np.hstack([rest, hook.velocity_gain()]), tracks=tracks)
-        except ParameterError:  # a gain that destabilizes a mode (a strong groundhook lifts the body)
-            return math.inf
+    def feedback(log_gain: float) -> np.ndarray:
+        return np.hstack([rest, Hybrid(alpha, math.exp(log_gain), vehicle=vehicle).velocity_gain()])
 
-    best = minimize_scalar(cost, bounds=(math.log(lo), math.log(hi)), method="bounded", options={"xatol": 1e-4})
+    def cost(log_gain: float) -> float:
+        K = feedback(log_gain)
+        if np.linalg.eigvals(lqr.A - lqr.B @ K).real.max() >= 0.0:
+            return math.inf  # a gain that destabilizes a mode (a strong groundhook lifts the body)
+        return lqr.expected_cost(road, speed, gain=K, tracks=tracks)
+
+    span = (math.log(lo), math.log(hi))
+    best = minimize_scalar(cost, bounds=span, method="bounded", options={"xatol": 1e-4})
+    if not math.isfinite(cost(best.x)):
+        raise ParameterError(f"no hook gain in gain_bounds = [{lo:g}, {hi:g}] N s/m found with a stable closed loop "
+                             f"for alpha = {alpha:g}")
+    if min(best.x - span[0], span[1] - best.x) < 1e-3:
+        end = lo if best.x - span[0] < span[1] - best.x else hi
+        warnings.warn(f"the tuned hook gain (alpha = {alpha:g}) sits at the end {end:g} N s/m of gain_bounds; widen "
+                      "the range for this car", RuntimeWarning, stacklevel=2)
     return Hybrid(alpha, math.exp(best.x), vehicle=vehicle)
+
+
+def _pair(bounds) -> tuple:
+    if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") or len(bounds) != 2:
+        raise ParameterError(f"gain_bounds must be a (low, high) pair [N s/m], got {bounds!r}")
+    return tuple(bounds)

@@ -10,10 +10,12 @@ percent more than these continuous-time optima in MuJoCo (``tests/test_envs.py``
 
 from __future__ import annotations
 
+import os
+
 from .. import control, roads
 from .._checks import ParameterError
 from .episodes import track_model
-from .spec import load_spec
+from .spec import EnvConfig, load_spec
 
 __all__ = ["lq_optimum"]
 
@@ -23,8 +25,10 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
 
     Parameters
     ----------
-    spec : str, dict or EnvConfig
-        A spec with ``reward.kind = "lq"`` (:func:`~vv_mujoco.envs.load_spec`).
+    spec : str, dict, EnvConfig or gymnasium.Env
+        A spec with ``reward.kind = "lq"``: a registered id, anything :func:`~vv_mujoco.envs.load_spec` takes, or
+        an environment. It must be the linear task: no road events, actuator lag, vehicle randomization or penalty
+        (a force limit the policy reaches makes it nonlinear too; the shipped lq specs set 10 kN).
     road_class : str
         ISO 8608 class letter ``A``-``H``.
     speed : float
@@ -39,9 +43,14 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
         track model (:func:`~vv_mujoco.envs.episodes.track_model`); with road preview in the observation,
         ``PreviewLQR(..., preview=observation.preview_distance, speed=speed).expected_cost`` (one-corner cars).
     """
-    config = load_spec(spec)
+    config = _config(spec)
     if config.reward.kind != "lq":
         raise ParameterError(f"{config.source}: reward.kind must be 'lq' for lq_optimum, got {config.reward.kind!r}")
+    for field, nonlinear in (("road.events", config.road.events), ("actuator.lag", config.actuator.lag),
+                             ("vehicle.randomize", config.vehicle.randomize), ("limits.penalty", config.limits.penalty)):
+        if nonlinear:
+            raise ParameterError(f"{config.source}: lq_optimum is the optimum of the linear task; {field} = "
+                                 f"{nonlinear!r} makes it another (use none, 0 or an empty table)")
     vehicle = config.vehicle.make()
     band = config.road.band
     psd = roads.RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1])
@@ -50,3 +59,18 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
         ctrl = control.PreviewLQR(vehicle, config.reward.lq, preview=config.observation.preview_distance, speed=speed)
         return ctrl.expected_cost(psd, speed, tracks=tracks)
     return control.LQR(vehicle, config.reward.lq).expected_cost(psd, speed, passive=passive, tracks=tracks)
+
+
+def _config(spec):
+    """The validated spec of an id, a spec (path, name, table, EnvConfig) or an environment."""
+    if hasattr(spec, "unwrapped"):
+        return spec.unwrapped.config
+    if isinstance(spec, str) and "/" in spec:
+        import gymnasium
+
+        if spec in gymnasium.registry:
+            spec = gymnasium.spec(spec).kwargs["spec"]
+    if not isinstance(spec, (str, os.PathLike, dict, EnvConfig)):
+        raise ParameterError(f"spec must be a registered id, a spec name or path, a table, an EnvConfig or an "
+                             f"environment, got {type(spec).__name__}")
+    return load_spec(spec)

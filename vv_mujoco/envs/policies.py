@@ -142,6 +142,7 @@ def make_policy(name: str, env, **options):
     if name == "passive":
         return ControllerPolicy(_Passive(env), name)
     if name == "skyhook":
+        _known_options(name, options, {"c_sky"})
         c_sky = options.get("c_sky", DEFAULT_SKYHOOK * _sprung_share(vehicle))
         if base.active:
             return ControllerPolicy(control.Skyhook(c_sky, vehicle=vehicle), name)
@@ -149,15 +150,28 @@ def make_policy(name: str, env, **options):
         return ControllerPolicy(control.Skyhook(c_sky, mode="continuous", vehicle=vehicle, c_min=act["c_min"],
                                                 c_max=act["c_max"]), name)
     if name in ("lqr", "preview_lqr"):
+        _known_options(name, options, {"weights"})
         if not base.active:
             raise ParameterError(f"policy {name!r} needs an active actuator; this environment is semi-active")
         reward = base.config.reward
-        weights = options.get("weights", reward.lq if reward.kind == "lq" else None)
+        weights = options.get("weights")
+        if weights is None and reward.kind == "lq":
+            weights = reward.lq
         if name == "preview_lqr":
+            if not base.config.observation.preview_points or base.nc != 1:
+                raise ParameterError("policy 'preview_lqr' needs a one-corner car whose observation previews the road "
+                                     f"(observation.preview_points > 0); {base.config.id} has {base.nc} corner(s) and "
+                                     f"{base.config.observation.preview_points} preview points")
             return PreviewPolicy(weights)
         return ControllerPolicy(control.LQR(vehicle, weights), name)
     raise ParameterError(f"policy must be one of {list(MODEL_POLICIES)} or a path to a saved model (.zip), "
                          f"got {name!r}")
+
+
+def _known_options(name: str, options: dict, known: set) -> None:
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise ParameterError(f"policy {name!r} takes the options {sorted(known)}, got {unknown}")
 
 
 def training_overrides(spec: str) -> dict:

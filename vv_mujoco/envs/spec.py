@@ -455,6 +455,8 @@ def _lq_reward(chk: Checker, table: dict, actuator: ActuatorSpec) -> RewardSpec:
     chk.keys("reward.lq", lq, DEFAULT_LQR_WEIGHTS)
     weights = {key: chk.number(f"reward.lq.{key}", value, 0.0, 1e12, "(cost weight)")
                for key, value in {**DEFAULT_LQR_WEIGHTS, **lq}.items()}
+    if not any(weights.values()):
+        chk.fail("reward.lq", "needs a weight > 0 (every weight is 0: the reward would be 0)")
     zero = {key: 0.0 for key in ("body_accel", "pitch_accel", "roll_accel", "travel", "travel_soft_limit", "tire_load",
                                  "force", "power", "action_rate")}
     return RewardSpec(kind="lq", lq=weights, weighting="none", **zero)
@@ -504,10 +506,19 @@ def validate(raw: dict, source: str = "<spec>") -> EnvConfig:
     timing = _timing(chk, raw.get("timing", {}))
     limits = _limits(chk, raw.get("limits", {}))
     actuator = _actuator(chk, raw.get("actuator", {}))
-    return EnvConfig(id=spec_id, description=description, source=source, vehicle=_vehicle(chk, raw.get("vehicle", {})),
-                     road=_road(chk, raw.get("road", {}), timing.episode_seconds), actuator=actuator,
-                     observation=_observation(chk, raw.get("observation", {})),
-                     reward=_reward(chk, raw.get("reward", {}), actuator, limits), limits=limits, timing=timing)
+    config = EnvConfig(id=spec_id, description=description, source=source,
+                       vehicle=_vehicle(chk, raw.get("vehicle", {})),
+                       road=_road(chk, raw.get("road", {}), timing.episode_seconds), actuator=actuator,
+                       observation=_observation(chk, raw.get("observation", {})),
+                       reward=_reward(chk, raw.get("reward", {}), actuator, limits), limits=limits, timing=timing)
+    if config.reward.kind == "lq":
+        from ..control import LQR
+
+        try:
+            LQR(config.vehicle.make(), config.reward.lq)
+        except ParameterError as error:
+            chk.fail("reward.lq", f"has no LQR on this vehicle: {error}")
+    return config
 
 
 def read_spec(spec) -> tuple[dict, str]:
