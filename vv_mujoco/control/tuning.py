@@ -79,7 +79,7 @@ def tuned_hook(vehicle, alpha: float, road, speed: float, *, weights=None, track
 
     span = (math.log(lo), math.log(hi))
     best = minimize_scalar(cost, bounds=span, method="bounded", options={"xatol": 1e-4})
-    if not math.isfinite(cost(best.x)):
+    if not math.isfinite(best.fun):
         raise ParameterError(f"no hook gain in gain_bounds = [{lo:g}, {hi:g}] N s/m found with a stable closed loop "
                              f"for alpha = {alpha:g}")
     if min(best.x - span[0], span[1] - best.x) < 1e-3:

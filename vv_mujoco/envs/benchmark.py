@@ -26,10 +26,9 @@ import gymnasium as gym
 import numpy as np
 from scipy import stats
 
-from .. import control, roads
+from .. import control
 from .._checks import ParameterError, one_of
-from .episodes import track_model
-from .optimum import lq_optimum
+from .optimum import lq_optimum, task_road
 from .policies import ControllerPolicy, make_policy
 from .spec import TRAIN_ROAD_SEEDS
 
@@ -67,9 +66,7 @@ def baselines(env, road_class: str, speed: float) -> dict:
     base = env.unwrapped
     config = base.config
     vehicle = config.vehicle.make()
-    band = config.road.band
-    psd = roads.RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1])
-    tracks = track_model(config.road, vehicle.layout()) or "identical"
+    psd, tracks = task_road(config, road_class)
     lqr = control.LQR(vehicle, config.reward.lq)
     rest = np.zeros((lqr.nc, lqr.nq))
     out = {"passive": (make_policy("passive", env), lqr.expected_cost(psd, speed, passive=True, tracks=tracks))}

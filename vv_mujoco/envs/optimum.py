@@ -17,7 +17,7 @@ from .._checks import ParameterError
 from .episodes import track_model
 from .spec import EnvConfig, load_spec
 
-__all__ = ["lq_optimum"]
+__all__ = ["lq_optimum", "task_road"]
 
 
 def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) -> float:
@@ -52,13 +52,19 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
             raise ParameterError(f"{config.source}: lq_optimum is the optimum of the linear task; {field} = "
                                  f"{nonlinear!r} makes it another (use none, 0 or an empty table)")
     vehicle = config.vehicle.make()
-    band = config.road.band
-    psd = roads.RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1])
-    tracks = track_model(config.road, vehicle.layout()) or "identical"
+    psd, tracks = task_road(config, road_class)
     if config.observation.preview_points and not passive:
         ctrl = control.PreviewLQR(vehicle, config.reward.lq, preview=config.observation.preview_distance, speed=speed)
         return ctrl.expected_cost(psd, speed, tracks=tracks)
     return control.LQR(vehicle, config.reward.lq).expected_cost(psd, speed, passive=passive, tracks=tracks)
+
+
+def task_road(config, road_class: str):
+    """``(psd, tracks)``: the RoadPSD of ``road_class`` over the spec's band [cycle/m] and the right track relative to
+    the left (:func:`~vv_mujoco.envs.episodes.track_model`), as the expected costs of the spec's task take them."""
+    band = config.road.band
+    tracks = track_model(config.road, config.vehicle.make().layout()) or "identical"
+    return roads.RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1]), tracks
 
 
 def _config(spec):
