@@ -13,12 +13,17 @@ Environment section (``envs``): ``gymnasium.utils.performance.benchmark_step`` o
 Vector section (``vector_envs``): the native vector env of 16 cars (``vv_mujoco.make_vec``, zero actions, resets
 included) against one batched ``mujoco.rollout`` of the same 16 models over the same steps, and against the single
 env.
+Sweep section (``sweep``, ``--sweep``): :func:`vv_mujoco.sweep.run` of a quarter-car damping grid (threads backend,
+roads, compilation, metrics and the table included) against one batched ``mujoco.rollout`` of the same compiled
+models over the same road inputs, with 2 and 1 threads; and the Ray backend on a local Ray with 2 and 1 workers on
+a study of about a minute of single-worker work.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import resource
 import time
@@ -147,7 +152,7 @@ def bench_vector(env_id: str, num_envs: int, seconds: float) -> dict:
     envs = vv.make_vec(env_id, num_envs=num_envs)
     envs.reset(seed=0)
     cars = envs.cars
-    nctl, fs = cars.nctl, cars.fs
+    nctl = cars.nctl
     actions = np.zeros(envs.action_space.shape, np.float32)
 
     def vector_steps():
@@ -190,6 +195,11 @@ def bench_envs(seconds: float) -> tuple[list, list]:
     return [bench_env(env_id, seconds) for env_id in ids], [bench_vector(env_id, 16, seconds) for env_id in ids]
 
 
+def _machine() -> dict:
+    return {"python": platform.python_version(), "mujoco": mujoco.__version__, "cpus": os.cpu_count(),
+            "load_average_1min": os.getloadavg()[0]}
+
+
 def _print_envs(envs, vectors) -> None:
     for r in envs:
         print(f"{r['env_id']:<32} benchmark_step {r['benchmark_step_env_steps_per_s']:8.0f} env steps/s "
@@ -204,6 +214,76 @@ def _print_envs(envs, vectors) -> None:
               f" | single env {r['single_env_steps_per_s']:.0f}: {r['vector_vs_single_env']:.2f}x")
 
 
+def _sweep_study(variants: int, seeds: int, duration: float):
+    car = vv.presets.passenger_quarter_car()
+    return vv.sweep.Study(vv.sweep.grid(car, cs=np.linspace(600.0, 3000.0, variants)), road_classes=["C"],
+                          road_seeds=range(seeds), speeds=[20.0], duration=duration, skip=2.0)
+
+
+def bare_rollout(study, nthread: int) -> float:
+    """Seconds of one batched ``mujoco.rollout`` of every run of ``study`` (models compiled, road inputs built and
+    the output arrays allocated beforehand, untimed: the physics and the writing of its record, as ``rollout``
+    does when it allocates its outputs)."""
+    from vv_mujoco.plant import Plant, Stepper
+
+    runs, plants, starts, controls = study.runs(), {}, [], []
+    for r in runs:
+        vehicle = study.vehicles[r.variant].vehicle
+        plant = plants.setdefault(r.variant, Plant(vehicle))
+        sim = vv.Simulator(vehicle, vv.sweep.road_of(study, r.road_class, r.road_seed), r.speed)
+        controls.append(plant.tire_controls(*sim.road_inputs(sim.road, int(round(study.duration / sim.timestep)))))
+        starts.append(plant.initial_state)
+    batch = [plants[r.variant] for r in runs]
+    stepper = Stepper(batch, nthread=nthread)
+    control = np.ascontiguousarray(np.stack(controls))
+    states = np.empty((len(runs), control.shape[1], stepper.state_size))
+    sensors = np.empty((len(runs), control.shape[1], batch[0].model.nsensordata))
+    start = time.perf_counter()
+    stepper.advance(np.stack(starts), control, states, sensors)
+    wall = time.perf_counter() - start
+    stepper.close()
+    return wall
+
+
+def bench_sweep() -> dict:
+    """The threads backend against the bare batched rollout, and Ray's scaling from one worker to two."""
+    study = _sweep_study(4, 8, 20.0)
+    out = {"threads_runs": len(study.runs()), "threads_sim_seconds_per_run": study.duration}
+    times = {}
+    for _ in range(3):  # interleaved, best of 3 each: this machine's speed drifts by tens of percent within minutes
+        for threads in (2, 1):
+            times.setdefault(("bare", threads), []).append(bare_rollout(study, threads))
+            times.setdefault(("sweep", threads), []).append(
+                _best_of(lambda: vv.sweep.run(study, workers=threads, progress=False), repeats=1))
+    for threads in (2, 1):
+        bare, sweep = min(times["bare", threads]), min(times["sweep", threads])
+        out[f"bare_rollout_{threads}_threads_s"] = bare
+        out[f"sweep_{threads}_threads_s"] = sweep
+        out[f"sweep_vs_bare_{threads}_threads"] = bare / sweep
+    out["sweep_2_vs_1_threads"] = out["sweep_1_threads_s"] / out["sweep_2_threads_s"]
+    import ray
+
+    big = _sweep_study(12, 8, 60.0)
+    ray.init(num_cpus=2, include_dashboard=False, configure_logging=False)
+    try:
+        for workers in (1, 2):
+            start = time.perf_counter()
+            vv.sweep.run(big, backend="ray", workers=workers, progress=False)
+            out[f"ray_{workers}_workers_s"] = time.perf_counter() - start
+    finally:
+        ray.shutdown()
+    out["ray_runs"] = len(big.runs())
+    out["ray_2_vs_1_workers"] = out["ray_1_workers_s"] / out["ray_2_workers_s"]
+    return out
+
+
+def _print_sweep(r: dict) -> None:
+    print(f"sweep {r['threads_runs']} runs x {r['threads_sim_seconds_per_run']:g} s: vs bare batched rollout "
+          f"{r['sweep_vs_bare_2_threads']:.3f} (2 threads), {r['sweep_vs_bare_1_threads']:.3f} (1 thread); 2 threads "
+          f"{r['sweep_2_vs_1_threads']:.2f}x one | Ray {r['ray_runs']} runs: 1 worker {r['ray_1_workers_s']:.1f} s, "
+          f"2 workers {r['ray_2_workers_s']:.1f} s: {r['ray_2_vs_1_workers']:.2f}x")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -213,17 +293,23 @@ def main() -> None:
     parser.add_argument("--env-seconds", type=float, default=5.0, help="duration of each benchmark_step run [s]")
     parser.add_argument("--envs-only", action="store_true",
                         help="only the environment section (the other sections are kept from --out if it exists)")
+    parser.add_argument("--sweep", action="store_true",
+                        help="only the sweep section (about 8 min; the other sections are kept from --out)")
     args = parser.parse_args()
     out = writable_path("--out", args.out)  # before any work
     previous = json.loads(out.read_text()) if out.is_file() else {}
+    if args.sweep:
+        sweep = bench_sweep()
+        out.write_text(json.dumps({**previous, "sweep": sweep, "sweep_machine": _machine()}, indent=2))
+        _print_sweep(sweep)
+        return
     if args.envs_only:
         results = previous.get("results", [])
     else:
         models = {"quarter_car": vv.presets.passenger_quarter_car(), "full_car": vv.presets.jazar_full_car()}
         results = [bench_vehicle(name, v, args.seconds, args.batch) for name, v in models.items()]
     envs, vectors = bench_envs(args.env_seconds)
-    report = {"machine": {"python": platform.python_version(), "mujoco": mujoco.__version__,
-                          "cpus": __import__("os").cpu_count(), "load_average_1min": __import__("os").getloadavg()[0]},
+    report = {**previous, "machine": _machine(),
               "results": results,
               "envs": envs,
               "vector_envs": vectors,

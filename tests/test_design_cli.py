@@ -10,6 +10,7 @@ import re
 import numpy as np
 import pytest
 
+from vv_mujoco import ParameterError
 from vv_mujoco.cli import build_parser, main
 
 
@@ -40,6 +41,22 @@ def test_rms_command_prints_the_closed_form_optimum_and_draws_the_chart(capsys, 
     line = next(line for line in out.splitlines() if line.startswith("optimum at"))
     assert "ks = 12000 N/m" in line
     assert float(re.search(r"cs = ([0-9.]+) N s/m", line).group(1)) == pytest.approx(expected, rel=1e-4)
+
+
+@pytest.mark.slow
+def test_rms_command_simulates_the_chart_on_realizations_of_the_iso_road(capsys):
+    """Asserts `design rms --simulate` on a 2 x 2 grid (4 road seeds x 60 s) prints MuJoCo's RMS acceleration and
+    travel within 2 % of the analytic chart's (the random-road bar) and the analytic grid's optimum at the budget;
+    with a white road it is refused, naming the option."""
+    code, out = _run(["rms", "--simulate", "--grid", "2", "2", "--ks-range", "14e3", "28e3", "--cs-range", "640",
+                      "1800", "--seeds", "4", "--duration", "60", "--travel", "12"], capsys)
+    assert code == 0
+    worst = re.search(r"worst accel ([0-9.]+) %, travel ([0-9.]+) %", out)
+    assert float(worst.group(1)) < 2.0 and float(worst.group(2)) < 2.0
+    optima = [line.split(": ", 1)[1].split(", ", 1)[1] for line in out.splitlines() if "grid optimum at" in line]
+    assert len(optima) == 2 and optima[0] == optima[1] and "ks = 14000 N/m" in optima[0], optima
+    with pytest.raises(ParameterError, match="--simulate .* --road iso"):
+        _run(["rms", "--simulate", "--road", "white"], capsys)
 
 
 def test_absorber_command_prints_den_hartogs_tuning(capsys, tmp_path):

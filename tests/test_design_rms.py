@@ -2,7 +2,8 @@
 
 References: the analytic twin LinearModel (its own FRFs, Lyapunov and spectral RMS, written independently of the
 design module), a sympy-free closed-form check of the white-velocity variances, random designs evaluated by
-LinearModel, and brute-force MuJoCo grids (batched rollouts over periodic random roads).
+LinearModel, and brute-force MuJoCo grids (batched rollouts over periodic random roads, and the sweep's random
+roads).
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ import pytest
 import vv_mujoco as vv
 from design_support import PeriodicRoad, steady_rms
 from vv_mujoco.design import (OneEighthFamily, QuarterCarFamily, comfort_optimal_damping, design_chart,
-                              design_curve, grid_design_curve, quarter_car_white_variances, white_velocity_intensity,
-                              white_velocity_road)
+                              design_curve, grid_design_curve, quarter_car_white_variances, simulated_design_chart,
+                              white_velocity_intensity, white_velocity_road)
 from vv_mujoco.design.rms import DesignChart, rms
 from vv_mujoco.design.white import one_eighth_white_travel_variance
 
@@ -315,3 +316,21 @@ def test_design_curve_and_optimal_damping_agree_with_a_mujoco_grid(family_name):
         assert inside.sum() >= 3
         assert np.all(np.abs(np.log(grid_mj.damping / curve.damping))[inside] <= step_c * 1.0001)
         assert np.all(np.abs(np.log(grid_mj.spring / curve.spring))[inside] <= step_k * 1.0001)
+
+
+@pytest.mark.slow
+def test_the_simulated_design_chart_lies_on_the_analytic_chart(measure):
+    """Asserts that simulated_design_chart (a vv.sweep of MuJoCo runs over four realizations of ISO 8608 class C at
+    20 m/s, 60 s each, the same roads for every design) gives the RMS body acceleration and travel of design_chart
+    on the same band within 2 % (the random-road bar of the validation) at every design of a 3 x 5 grid that spans
+    dampings from zeta 0.07 to 0.39, and for every spring the analytic grid's least-acceleration damping."""
+    family, springs, dampings, _ = BRUTE_FORCE["quarter_car"]
+    band = vv.roads.ISO8608_BAND
+    simulated = simulated_design_chart(family, springs, dampings, "C", SPEED, seeds=range(4), duration=60.0,
+                                       skip=5.0)
+    analytic = design_chart(family, springs, dampings, vv.RoadPSD.iso8608("C", n_min=band[0], n_max=band[1]), SPEED)
+    for key in ("accel", "travel"):
+        error = np.abs(getattr(simulated, key) / getattr(analytic, key) - 1)
+        measure(f"simulated design chart RMS {key} vs analytic, rel. error", error.max(), 2e-2,
+                f"worst at ks {springs[np.unravel_index(error.argmax(), error.shape)[0]]:g} N/m")
+    np.testing.assert_array_equal(np.argmin(simulated.accel, axis=1), np.argmin(analytic.accel, axis=1))

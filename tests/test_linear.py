@@ -176,6 +176,7 @@ def test_analytic_modules_never_import_mujoco():
     """Asserts that importing the package and using the twin loads no MuJoCo module."""
     code = ("import sys, vv_mujoco as vv; vv.LinearModel(vv.presets.passenger_quarter_car()).modes(); "
             "import vv_mujoco.reference, vv_mujoco.response, vv_mujoco.plots, vv_mujoco.roads.input; "
+            "import vv_mujoco.variants; "
             "assert not any(m.startswith('mujoco') for m in sys.modules), "
             "sorted(m for m in sys.modules if m.startswith('mujoco'))")
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -422,6 +422,7 @@ def test_ride_metrics_reproduces_closed_forms_per_corner():
     assert m["mtvv"] == pytest.approx(1.5 / math.sqrt(2) * wk8, rel=0.01)
     assert m["vdv"] == pytest.approx(1.5 * wk8 * (3 * 6.0 / 8) ** 0.25, rel=0.01)
     assert m["crest_factor"] == pytest.approx(math.sqrt(2), rel=1e-3)
+    assert m["accel_rms"] == pytest.approx(1.5 / math.sqrt(2), rel=1e-6)  # unweighted: 8 Hz sine, whole periods
     assert m["travel_rms_fl"] == pytest.approx(0.02 / math.sqrt(2), rel=1e-6)
     assert m["travel_use_fl"] == pytest.approx(0.5, rel=1e-6) and m["travel_use_fr"] == pytest.approx(1.25)
     assert m["dynamic_tire_load_fl"] == pytest.approx(300 / math.sqrt(2) / 3000, rel=1e-6)

@@ -231,7 +231,7 @@ def test_streamed_chunks_join_to_the_whole_run_and_their_metrics_equal_its_metri
     """Asserts the chunks of Simulator.stream, joined, are bit-identical to Simulator.run's record with the point
     tire (open and closed loop) and within 1e-9 of each field's peak in contact mode, their times continue to 1e-9 s,
     and RideMetricsStream over the chunks equals ride_metrics of the whole record to 1e-9 (a_w, vdv, crest factor,
-    travel r.m.s. and use, dynamic tire load, separation)."""
+    unweighted acceleration r.m.s., travel r.m.s. and use, dynamic tire load, separation)."""
     tracks = vv.RoadPSD.iso8608("C").sample(160.0, 0.05, seed=3, tracks=0.5)
     controller, tire, car = None, "point", vv.presets.passenger_quarter_car()
     if case.startswith("full car"):
@@ -257,7 +257,7 @@ def test_streamed_chunks_join_to_the_whole_run_and_their_metrics_equal_its_metri
         stream.update(chunk)
     reference = vv.metrics.ride_metrics(whole, skip=1.0, travel_limit=0.1)
     streamed = stream.result()
-    assert len(streamed) == 3 + 4 * len(whole.corners)
+    assert len(streamed) == 4 + 4 * len(whole.corners)
     for key, value in streamed.items():
         assert value == pytest.approx(reference[key], rel=1e-9, abs=1e-15), key
 

@@ -16,12 +16,15 @@ Use it as ``import vv_mujoco as vv``:
   shared by :meth:`LinearModel.rms` and the LQR's expected cost, in :mod:`vv_mujoco.response`;
 * the MuJoCo side: :func:`build_model` and :class:`Simulator` (runs, batched rollouts, MuJoCo's own eigenvalues),
   and tire-road separation maps in :mod:`vv_mujoco.separation`;
+* parameter studies (grids and Monte Carlo over roads, speeds and controllers; threads or Ray; resumable Parquet
+  results) in :mod:`vv_mujoco.sweep`;
 * the book's analysis and design tools (RMS and bump optimization, invariant frequencies, vibration absorber, flat
   ride, springs and dampers) in :mod:`vv_mujoco.design`, and generic n-DOF systems in :mod:`vv_mujoco.mdof`;
 * every figure (matplotlib, the ``plot`` extra) in :mod:`vv_mujoco.plots`.
 
-The analytic modules (params, bounds, elements, linear, response, sdof, mdof, roads, metrics, control, design) never
-import MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily, on first use of :func:`build_model` or :class:`Simulator`.
+The analytic modules (params, variants, bounds, elements, linear, response, sdof, mdof, roads, metrics, control,
+design) never import MuJoCo; ``import vv_mujoco`` loads MuJoCo lazily, on first use of :func:`build_model` or
+:class:`Simulator`.
 Units are SI; the sign convention and the corner names are written once in :mod:`vv_mujoco.params`.
 Without a display, importing the package picks a headless OpenGL backend for MuJoCo's renderer (EGL, else
 OSMesa; :mod:`vv_mujoco._gl`), so it should be imported before MuJoCo.
@@ -42,7 +45,7 @@ from .sdof import free_response, step_metrics, step_response, transmissibility
 __version__ = "0.1.0"
 
 _LAZY = {"build_model": "mjcf", "Simulator": "sim", "Trajectory": "sim", "SimulationError": "sim",
-         "VehicleState": "sim", "render": None, "separation": None}
+         "VehicleState": "sim", "render": None, "separation": None, "sweep": None}
 
 __all__ = ["OneEighthCar", "QuarterCar", "Corner", "BicycleCar", "HalfCar", "FullCar", "LinearModel", "Mode",
            "StateSpace", "RoadPSD", "Profile", "ParameterError", "free_response", "step_metrics", "step_response",

@@ -1,4 +1,5 @@
-"""Command line: ``vv-mujoco demo``, ``validate``, ``rollout``, ``separation``, ``hysteresis`` and ``design ...``.
+"""Command line: ``vv-mujoco demo``, ``validate``, ``report``, ``rollout``, ``separation``, ``hysteresis`` and
+``design ...``.
 
 The CLI is thin: it calls :mod:`vv_mujoco.validate` or the environments of :mod:`vv_mujoco.envs` and prints; errors
 of the package print one line and exit 2. Output files are checked (their folders created) before any work is done.
@@ -49,21 +50,34 @@ def _rows(rows, start: float) -> bool:
 
 def validate_command(args) -> int:
     """Print the cross-validation rows of each chosen preset as they are computed; exit 1 if a bar is missed."""
-    from .validate import check_road_psd, validation_rows
+    from .validate import road_rows, validation_rows
 
     start = time.perf_counter()
     names = list(PRESETS) if args.model == "all" else [args.model]
     _table("generated ISO 8608 profiles (20 km, dx 0.1 m, seeds 0-2) vs their PSD")
-    roads = [check_road_psd(road_class, seed=seed) for road_class in "ABCDEFGH" for seed in range(3)]
-    ok = _rows([("every class A-H: Welch / target in 1/3 octaves", max(r["band_ratio_error"] for r in roads), 0.1),
-                ("every class A-H: band variance, rel. error", max(abs(r["variance_error"]) for r in roads), 0.05)],
-               start)
+    ok = _rows(road_rows(), start)
     for i, name in enumerate(names, 1):
         _table(f"[{i}/{len(names)}] {name} (MuJoCo vs analytic twin and solve_ivp)")
         ok &= _rows(validation_rows(getattr(presets, name)(), contact=not args.point_only), start)
     verdict = "every check meets its bar" if ok else "SOME CHECKS MISS THEIR BAR"
     print(f"\n{verdict} ({time.perf_counter() - start:.0f} s; rows with bar '-' are reported without a claim)")
     return 0 if ok else 1
+
+
+def report_command(args) -> int:
+    """Write the validation report (an HTML page with its figures) to ``--out``, a row printed per check."""
+    from pathlib import Path
+
+    from .report import read_benchmark, write_report
+
+    writable_path("--out", Path(args.out) / "index.html")
+    if args.benchmark is not None:
+        read_benchmark(args.benchmark)
+    start = time.perf_counter()
+    index = write_report(args.out, quick=args.quick, benchmark=args.benchmark, progress=lambda line: print(
+        line, flush=True))
+    print(f"report written to {index} ({time.perf_counter() - start:.1f} s)")
+    return 0
 
 
 def demo_command(args) -> int:
@@ -239,6 +253,14 @@ def build_parser() -> argparse.ArgumentParser:
     val.add_argument("--model", choices=[*PRESETS, "all"], default="all", help="a preset of vv_mujoco.presets")
     val.add_argument("--point-only", action="store_true", help="skip the contact-tire (height field) checks")
     val.set_defaults(func=validate_command)
+    rep = sub.add_parser("report", help="an HTML page of every check with its figures and bars (self-contained)",
+                         formatter_class=fmt)
+    rep.add_argument("--out", default="vv_report", help="folder of index.html and the figures' PNG files")
+    rep.add_argument("--quick", action="store_true", help="one preset (passenger_quarter_car), point tire and the "
+                                                          "contact statics, fewer FRF frequencies (about 20 s)")
+    rep.add_argument("--benchmark", default=None, metavar="PATH.json",
+                     help="also show the table of scripts/suspension_benchmark.py --out PATH.json")
+    rep.set_defaults(func=report_command)
     roll = sub.add_parser("rollout", help="run a policy in an environment headless; metrics and an mp4",
                           formatter_class=fmt)
     roll.add_argument("env_id", help="a registered id (vv_mujoco/QuarterCarActive-v0), a shipped spec name or a "

@@ -17,6 +17,7 @@ uses a copy of the model: :meth:`Plant.command_model`).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import warnings
 
 import mujoco
@@ -41,7 +42,6 @@ DIVERGED = 1e3
 
 _SETTLE_STEP = 1e-3  # [m] largest Newton step of a tread settling onto its road
 _RESIDUAL = 1e-10  # equilibrium residual acceleration, relative to gravity
-
 
 RESOLVED_STEP = 0.02
 """Largest ``|lambda|_max dt`` a run accepts silently [-] (the step-size guard of :class:`Plant`): ``lambda`` the
@@ -122,6 +122,9 @@ class Plant:
     fastest, decay : float
         The twin's fastest mode ``|lambda|_max`` and fastest decay rate ``max |Re lambda|`` [1/s] (the step-size
         guard's measures).
+    notes : tuple of str
+        Why this timestep may miss the validation bars (an unresolved fastest mode, a stiff friction or MR slope),
+        each also warned (RuntimeWarning) when the plant is built; empty when nothing.
     q_eq : (nq,) float
         Static equilibrium over a level road at height 0, found by Newton's method on MuJoCo's dynamics.
     static_tire_force, length_eq : (nc,) float
@@ -139,11 +142,12 @@ class Plant:
         self.tire = one_of("tire", tire, set(TIRE_MODES))
         self.model = build_model(vehicle, timestep=timestep, tire=tire, tracks=tracks, measurements=measurements,
                                  lag=lag, force_limit=force_limit, damping_range=damping_range, twin=self.twin)
-        _warn_stiff_laws(self.layout.corners, self.timestep)
         eigenvalues = self.twin.eigenvalues()
         self.fastest = float(np.abs(eigenvalues).max())
         self.decay = float(np.abs(eigenvalues.real).max())
-        _warn_unresolved(self.fastest, self.timestep, resolved_step)
+        self.notes = _timestep_notes(self.layout.corners, self.fastest, self.timestep, resolved_step)
+        for note in self.notes:
+            warnings.warn(note, RuntimeWarning, stacklevel=3)
         self._index()
         self.q_eq = self._equilibrium()
         data = mujoco.MjData(self.model)
@@ -420,12 +424,13 @@ class Plant:
             raise SimulationError(f"simulation diverged at t = {time[k]:.6g} s: {reason} (a displacement or velocity "
                                   f"beyond {DIVERGED:g} from equilibrium, or not finite)")
 
-    def check_flights(self, in_contact: np.ndarray, airborne=None) -> np.ndarray:
-        """Warn when a wheel flew too long for the timestep: ``sigma |lambda|_max dt T > FLIGHT_LIMIT``
+    def flight_note(self, in_contact: np.ndarray, airborne=None) -> tuple[np.ndarray, str]:
+        """Whether a wheel flew too long for the timestep: ``sigma |lambda|_max dt T > FLIGHT_LIMIT``
         (:data:`FLIGHT_LIMIT`), ``T`` [s] a flight of the record ``in_contact`` (nt, nc).
 
         ``airborne`` (nc,) is each wheel's flight so far [steps] when the record continues an earlier one (a chunk
-        of :meth:`vv_mujoco.Simulator.stream`); returns it at the record's end, for the next chunk.
+        of :meth:`vv_mujoco.Simulator.stream`). Returns ``(airborne at the record's end, note)``: the note says how
+        far the landing may be off and what timestep to compare with, or is empty when the flights are short.
         """
         flying = np.zeros(self.nc, dtype=int) if airborne is None else np.array(airborne, dtype=int)
         longest = flying.copy()
@@ -440,34 +445,36 @@ class Plant:
             flying[j] = lengths[-1] if lengths.size and ends[-1] == n else 0
         flight = float(longest.max(initial=0)) * self.timestep
         measure = self.decay * self.fastest * self.timestep * flight
-        if measure > FLIGHT_LIMIT:
-            warnings.warn(f"a wheel flew {flight:.3g} s: sigma |lambda| dt T = {measure:.3g} > {FLIGHT_LIMIT:g} "
-                          f"(vv_mujoco.plant.FLIGHT_LIMIT; sigma = {self.decay:.4g} 1/s, |lambda| = "
-                          f"{self.fastest:.4g} 1/s, dt = {self.timestep:.3g} s); the landing may be off by more "
-                          f"than the validation bars: compare with a run at timestep = {self.timestep / 4:.3g} s",
-                          RuntimeWarning, stacklevel=3)
-        return flying
+        return flying, "" if measure <= FLIGHT_LIMIT else (
+            f"a wheel flew {flight:.3g} s: sigma |lambda| dt T = {measure:.3g} > {FLIGHT_LIMIT:g} (vv_mujoco.plant."
+            f"FLIGHT_LIMIT; sigma = {self.decay:.4g} 1/s, |lambda| = {self.fastest:.4g} 1/s, dt = {self.timestep:.3g}"
+            f" s); the landing may be off by more than the validation bars: compare with a run at timestep = "
+            f"{self.timestep / 4:.3g} s")
+
+    def check_flights(self, trajectory, airborne=None):
+        """:meth:`flight_note` of ``trajectory``'s contact record, warned (RuntimeWarning); returns ``(trajectory
+        with the plant's :attr:`notes` and this note in its ``notes``, airborne at its end)``."""
+        flying, note = self.flight_note(trajectory.in_contact, airborne)
+        if note:
+            warnings.warn(note, RuntimeWarning, stacklevel=3)
+        notes = (*self.notes, *((note,) if note else ()))
+        return (dataclasses.replace(trajectory, notes=notes) if notes else trajectory), flying
 
 
-def _warn_unresolved(fastest: float, timestep: float, limit: float) -> None:
-    """Warn when ``timestep`` does not resolve the twin's fastest mode ``fastest`` [1/s]: ``|lambda|_max dt >
-    limit``."""
+def _timestep_notes(corners, fastest: float, timestep: float, limit: float) -> tuple[str, ...]:
+    """Why ``timestep`` may miss the validation bars: each friction or MR pre-yield slope too stiff for it (see
+    :data:`elements.STIFF_SLOPE`), and the twin's fastest mode ``fastest`` [1/s] unresolved (``|lambda|_max dt >
+    limit``)."""
+    notes = [f"corner {c.name or 'quarter car'!r}: {name} x timestep / mu = {ratio:.3g} > {STIFF_SLOPE}; MuJoCo "
+             f"integrates this pre-yield slope to first order (errors of several %): use timestep <= "
+             f"{STIFF_SLOPE * timestep / ratio:.3g} s or a softer slope"
+             for c in corners for name, ratio in stiff_laws(c, timestep)]
     if fastest * timestep > limit:
-        warnings.warn(f"timestep = {timestep:.3g} s does not resolve the vehicle's fastest mode: |lambda| = "
-                      f"{fastest:.4g} 1/s (the twin's eigenvalues), |lambda| dt = {fastest * timestep:.3g} > "
-                      f"{limit:g}; results may be off by more than the validation bars: use timestep <= "
-                      f"{0.99 * limit / fastest:.3g} s (1 % below the limit, so the rounded value is within it)",
-                      RuntimeWarning, stacklevel=4)
-
-
-def _warn_stiff_laws(corners, timestep: float) -> None:
-    """Warn when a friction or MR pre-yield slope is too stiff for ``timestep`` (see :data:`elements.STIFF_SLOPE`)."""
-    for c in corners:
-        for name, ratio in stiff_laws(c, timestep):
-            limit = STIFF_SLOPE * timestep / ratio
-            warnings.warn(f"corner {c.name or 'quarter car'!r}: {name} x timestep / mu = {ratio:.3g} > {STIFF_SLOPE}; "
-                          f"MuJoCo integrates this pre-yield slope to first order (errors of several %): use "
-                          f"timestep <= {limit:.3g} s or a softer slope", RuntimeWarning, stacklevel=4)
+        notes.append(f"timestep = {timestep:.3g} s does not resolve the vehicle's fastest mode: |lambda| = "
+                     f"{fastest:.4g} 1/s (the twin's eigenvalues), |lambda| dt = {fastest * timestep:.3g} > {limit:g};"
+                     f" results may be off by more than the validation bars: use timestep <= "
+                     f"{0.99 * limit / fastest:.3g} s (1 % below the limit, so the rounded value is within it)")
+    return tuple(notes)
 
 
 class Stepper:

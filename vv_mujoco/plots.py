@@ -6,6 +6,12 @@ beyond what they plot. This is the only module that imports matplotlib, and only
 * :func:`plot_hysteresis`: a damper law's force-deflection loops (:func:`vv_mujoco.elements.hysteresis_loop`).
 * :func:`plot_separation_map`: a simulated tire-road separation map (:func:`vv_mujoco.separation.separation_map`).
 * :func:`plot_model_check`: a simulated run and MuJoCo's FRF points on the twin's curves (``vv-mujoco demo``).
+* the report's figures (``vv-mujoco report``, :mod:`vv_mujoco.report`): :func:`plot_eigenvalues` (MuJoCo's
+  eigenvalues beside the twin's), :func:`plot_frf_check` (MuJoCo's sine dwells on the twin's FRFs, with their
+  errors), :func:`plot_bump_check` (a bump response against the solve_ivp reference), :func:`plot_rms_check`
+  (random-road RMS against the twin) and :func:`plot_road_psd` (a generated road's PSD against ISO 8608).
+* :func:`plot_damping_study`: a damping sweep's comfort and road holding over road class and speed
+  (:mod:`vv_mujoco.sweep`, ``scripts/damping_study.py``).
 * the design tools' figures (``vv-mujoco design ... --plot``): :func:`plot_design_chart` (RMS or peak acceleration
   against travel, lines of constant spring and damping, the optimal design curve), :func:`plot_invariant_frf` (a
   quarter car's FRF for a family of dampings, crossing at the invariant frequencies), :func:`plot_absorber_frf` (the
@@ -27,8 +33,10 @@ from .design.invariant import family_magnitude, invariant_frequencies
 from .design.rms import DesignChart, DesignCurve
 from .elements import hysteresis_loop, loop_energy
 
-__all__ = ["plot_hysteresis", "plot_separation_map", "plot_model_check", "plot_design_chart", "plot_invariant_frf",
-           "plot_absorber_frf", "plot_flat_ride", "plot_pitch_responses", "plot_flat_ride_study", "save"]
+__all__ = ["plot_hysteresis", "plot_separation_map", "plot_model_check", "plot_eigenvalues", "plot_frf_check",
+           "plot_bump_check", "plot_rms_check", "plot_road_psd", "plot_damping_study", "plot_design_chart",
+           "plot_invariant_frf", "plot_absorber_frf", "plot_flat_ride", "plot_pitch_responses", "plot_flat_ride_study",
+           "require_pyplot", "save"]
 
 
 def _pyplot():
@@ -38,6 +46,12 @@ def _pyplot():
     except ImportError as error:
         raise ImportError("figures need matplotlib: pip install 'vv_mujoco[plot]'") from error
     return plt
+
+
+def require_pyplot() -> None:
+    """Import matplotlib now (before a long computation whose figures need it); raise the ImportError naming
+    ``pip install 'vv_mujoco[plot]'`` if it is missing."""
+    _pyplot()
 
 
 def _axes(ax, size):
@@ -130,6 +144,277 @@ def plot_model_check(linear_model, trajectory, frf, *, title: str = "", band_hz=
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8, loc="lower center")
     return time_ax
+
+
+_GROUPS = ("body", "suspension_travel", "tire_force")
+"""The report's figure columns: the body's accelerations, then suspension travel and tire force of every corner."""
+
+
+def _grouped(names) -> dict:
+    """Output names by column of :data:`_GROUPS` (travel and tire force by their prefix, the rest on the body)."""
+    groups = {key: [] for key in _GROUPS}
+    for name in names:
+        groups[next((key for key in _GROUPS[1:] if name.startswith(key)), "body")].append(name)
+    return groups
+
+
+def _bar_lines(ax, bar, *, symmetric: bool = False) -> None:
+    """Dashed red lines at an acceptance bar (and at minus it), labelled; nothing when the bar is None."""
+    if bar is None:
+        return
+    for level in (bar, -bar) if symmetric else (bar,):
+        ax.axhline(level, color="C3", ls="--", lw=0.9, label=f"bar {bar:g}" if level > 0 else None)
+
+
+def plot_eigenvalues(check: dict, *, bar: float | None = None):
+    """MuJoCo's damped eigenvalues beside the twin's in the complex plane, and their relative errors.
+
+    Parameters
+    ----------
+    check : dict
+        A :func:`vv_mujoco.validate.check_eigenvalues` result: matched ``analytic`` and ``mujoco`` eigenvalues
+        [1/s] and ``rel_error`` [-].
+    bar : float, optional
+        The acceptance bar of the relative error, drawn as a line.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The error panel (the figure holds two).
+    """
+    _, (plane, error) = _pyplot().subplots(1, 2, figsize=(11, 4))
+    analytic, mujoco = check["analytic"], check["mujoco"]
+    plane.plot(analytic.real, analytic.imag, "o", ms=10, mfc="none", label="analytic twin")
+    plane.plot(mujoco.real, mujoco.imag, "x", ms=7, label="MuJoCo (mjd_transitionFD)")
+    plane.set(xlabel="Re(lambda) [1/s]", ylabel="Im(lambda) [rad/s]", title="damped eigenvalues")
+    plane.grid(alpha=0.3)
+    plane.legend(fontsize=8)
+    error.semilogy(np.abs(analytic) / (2 * np.pi), check["rel_error"], "o", label="|lambda_MuJoCo / lambda - 1|")
+    _bar_lines(error, bar)
+    error.set(xlabel="|lambda| / 2 pi [Hz]", ylabel="relative error [-]", title="eigenvalue error")
+    error.grid(alpha=0.3, which="both")
+    error.legend(fontsize=8)
+    return error
+
+
+_FRF_LABELS = {"body": "|body accelerations / road| [1/s$^2$, rad/(m s$^2$)]",
+               "suspension_travel": "|suspension travel / road| [m/m]",
+               "tire_force": "|dynamic tire force / road| [N/m]"}
+
+
+def plot_frf_check(linear_model, frf: dict, *, speed: float, bars=(1e-2, 2.0), near_zero: float = 0.1,
+                   excluded=(), band_hz=(0.3, 30.0)):
+    """MuJoCo's sine dwells on the twin's FRF curves, with their magnitude and phase errors below.
+
+    Columns: body accelerations, suspension travel and tire force (every corner). Where ``|H|`` is below
+    ``near_zero`` times the output's peak over the checked frequencies, the middle panel shows the complex error
+    over the peak (squares) instead of the relative magnitude error and the phase is not drawn, as in
+    :func:`vv_mujoco.validate.frf_error_summary`; outputs in ``excluded`` are grey, reported without a bar.
+
+    Parameters
+    ----------
+    linear_model : LinearModel
+        The vehicle's analytic twin, drawn on a dense grid over ``band_hz`` [Hz].
+    frf : dict
+        A :func:`vv_mujoco.validate.check_frf` result of the same vehicle.
+    speed : float
+        The speed of the sine dwells [m/s] (the wheelbase delay of the analytic curves).
+    bars : (float, float)
+        Acceptance bars of the relative magnitude error [-] (also the near-zero error) and of the phase [deg].
+    near_zero : float
+        Share of the peak below which an FRF value counts as near a zero [-].
+    excluded : collection of str
+        Outputs not held to the bars (cross-coupled responses).
+    band_hz : (float, float)
+        Frequency range of the analytic curves [Hz].
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The top-left panel (the figure holds nine).
+    """
+    _, axes = _pyplot().subplots(3, 3, figsize=(13, 9.5), sharex=True)
+    dense = np.geomspace(*band_hz, 400)
+    for col, (key, names) in enumerate(_grouped(frf["outputs"]).items()):
+        for name in names:
+            _frf_output(axes[:, col], linear_model.frf(dense, name, speed=speed, tracks=frf["tracks"]), dense, frf,
+                        name, near_zero, held=name not in excluded)
+        axes[0, col].set(xscale="log", yscale="log", ylabel=_FRF_LABELS[key])
+        axes[1, col].set(yscale="log", ylabel="magnitude error [-]")
+        axes[2, col].set(yscale="log", ylabel="|phase error| [deg]", xlabel="road frequency [Hz]")
+        _bar_lines(axes[1, col], bars[0])
+        _bar_lines(axes[2, col], bars[1])
+        for ax in axes[:, col]:
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=7)
+    axes[0, 0].set_title(f"FRFs, {frf['tracks']} tracks at {speed:g} m/s: twin (lines), MuJoCo (points)",
+                         loc="left")
+    return axes[0, 0]
+
+
+def _frf_output(column, dense_response, dense, frf: dict, name: str, near_zero: float, *, held: bool) -> None:
+    """One output of :func:`plot_frf_check` in its column of three panels (skipped when the input does not drive
+    it at all)."""
+    top, magnitude, phase = column
+    analytic, simulated, f = frf["analytic"][name], frf["simulated"][name], frf["freqs_hz"]
+    peak = np.abs(analytic).max()
+    if peak < 1e-9:
+        return
+    line, = top.plot(dense, np.abs(dense_response), "-", lw=1.1, color=None if held else "0.6",
+                     label=name if held else f"{name} (no bar)")
+    color = line.get_color()
+    top.plot(f, np.abs(simulated), "o", ms=4, mfc="none", color=color)
+    large = np.abs(analytic) >= near_zero * peak
+    magnitude.plot(f[large], np.abs(frf["mag_error"][name][large]), "o-", ms=4, lw=0.7, color=color)
+    if (~large).any():
+        magnitude.plot(f[~large], np.abs(simulated - analytic)[~large] / peak, "s", ms=5, mfc="none", color=color,
+                       label=f"{name}: near a zero, |error| / peak")
+    phase.plot(f[large], np.abs(frf["phase_error_deg"][name][large]), "o-", ms=4, lw=0.7, color=color)
+
+
+_BUMP_LABELS = {"body": "body accelerations [m/s$^2$, rad/s$^2$]", "suspension_travel": "suspension travel [m]",
+                "tire_force": "dynamic tire force [N]"}
+
+
+def plot_bump_check(run: dict, *, bar: float | None = None, excluded=(), title: str = ""):
+    """A bump response: MuJoCo (dashed) over the solve_ivp reference (solid), and the error over the peak below.
+
+    Parameters
+    ----------
+    run : dict
+        ``t`` [s] and per output the ``simulated`` and ``reference`` records (SI units of each output, about static
+        equilibrium), as :func:`vv_mujoco.validate.check_bump` returns.
+    bar : float, optional
+        Acceptance bar of ``max|sim - ref| / max|ref|`` [-], drawn at plus and minus.
+    excluded : collection of str
+        Outputs not held to the bar (drawn grey).
+    title : str
+        Title of the first panel.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The top-left panel (the figure holds six).
+    """
+    _, axes = _pyplot().subplots(2, 3, figsize=(13, 6.5), sharex=True)
+    for col, (key, names) in enumerate(_grouped(run["simulated"]).items()):
+        top, error = axes[:, col]
+        for name in names:
+            ref, sim = run["reference"][name], run["simulated"][name]
+            grey = {"color": "0.6"} if name in excluded else {}
+            line, = top.plot(run["t"], ref, "-", lw=1.3, label=name, **grey)
+            top.plot(run["t"], sim, "--", lw=0.9, color=line.get_color())
+            error.plot(run["t"], (sim - ref) / np.abs(ref).max(), lw=0.8, color=line.get_color(), label=name)
+        _bar_lines(error, bar, symmetric=True)
+        top.set(ylabel=_BUMP_LABELS[key])
+        error.set(ylabel="(MuJoCo - reference) / peak [-]", xlabel="time [s]")
+        for ax in (top, error):
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    axes[0, 0].set_title(title, loc="left")
+    return axes[0, 0]
+
+
+def plot_rms_check(rms: dict, *, bar: float | None = None, title: str = "", ax=None):
+    """RMS responses over a random road: MuJoCo's relative error against the twin's ensemble RMS and against the
+    RMS of the very realization driven.
+
+    Parameters
+    ----------
+    rms : dict
+        A :func:`vv_mujoco.validate.check_random_road` result (``rel_error``, ``rel_error_realization`` [-]).
+    bar : float, optional
+        Acceptance bar of the error against the ensemble [-], drawn at plus and minus.
+    title : str
+        Axes title.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on.
+    """
+    names = list(rms["rel_error"])
+    ax = _axes(ax, (9, 2.2 + 0.45 * len(names)))
+    y = np.arange(len(names))
+    ax.barh(y - 0.2, [rms["rel_error"][n] for n in names], height=0.4, label="vs LinearModel.rms (ensemble)")
+    ax.barh(y + 0.2, [rms["rel_error_realization"][n] for n in names], height=0.4,
+            label="vs LinearModel.periodic_rms (the realization driven)")
+    if bar is not None:
+        for level in (bar, -bar):
+            ax.axvline(level, color="C3", ls="--", lw=0.9, label=f"bar +-{bar:g}" if level > 0 else None)
+    ax.set_yticks(y, names)
+    ax.set(xlabel="MuJoCo RMS / twin RMS - 1 [-]", title=title)
+    ax.grid(alpha=0.3, axis="x")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=3)
+    return ax
+
+
+def plot_road_psd(n, welch, target, *, band=None, title: str = "", ax=None):
+    """A generated road profile's Welch PSD against its ISO 8608 target.
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequencies [cycle/m].
+    welch, target : array_like
+        The profile's Welch estimate and the target displacement PSD ``G_d(n)`` [m^3] (m^2 per cycle/m) at ``n``.
+    band : (float, float), optional
+        The synthesized band [cycle/m], drawn as vertical lines.
+    title : str
+        Axes title.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on.
+    """
+    ax = _axes(ax, (7, 4.5))
+    ax.loglog(n, welch, "-", lw=0.6, label="generated profile (Welch)")
+    ax.loglog(n, target, "-", lw=1.5, color="C3", label="ISO 8608 target $G_d(n)$")
+    for edge in band or ():
+        ax.axvline(edge, color="0.5", ls=":", lw=0.9)
+    ax.set(xlabel="spatial frequency n [cycle/m]", ylabel="displacement PSD [m$^3$]", title=title)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_damping_study(means, twin=None):
+    """A damping sweep: Wk-weighted comfort and dynamic tire load against the damping, one line per road class and
+    speed, the least of each line marked.
+
+    Parameters
+    ----------
+    means : pandas.DataFrame
+        Columns ``road_class``, ``speed`` [m/s], ``cs`` [N s/m], ``a_w`` [m/s^2] (ISO 2631-1) and
+        ``dynamic_tire_load`` (r.m.s. / static load) [-], one row per (class, speed, cs): means over road seeds of a
+        :func:`vv_mujoco.sweep.run` table.
+    twin : pandas.DataFrame, optional
+        The linear twin's ``dynamic_tire_load`` on the same ``road_class``, ``speed`` and ``cs`` columns
+        (:meth:`vv_mujoco.LinearModel.rms`), drawn as thin lines under the simulated points.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The comfort panel (the figure holds two).
+    """
+    _, (comfort, holding) = _pyplot().subplots(1, 2, figsize=(13, 5))
+    speeds = sorted(means["speed"].unique())
+    styles = dict(zip(sorted(means["road_class"].unique()), ("-", "--", ":", "-.")))
+    for (road_class, speed), group in means.groupby(["road_class", "speed"]):
+        group = group.sort_values("cs")
+        color = f"C{speeds.index(speed)}"
+        label = f"class {road_class}, {speed:g} m/s"
+        for ax, key in ((comfort, "a_w"), (holding, "dynamic_tire_load")):
+            ax.plot(group["cs"], group[key], styles[road_class], marker="o", ms=3, color=color, label=label)
+            best = group.loc[group[key].idxmin()]
+            ax.plot(best["cs"], best[key], "*", ms=13, color=color, mec="k", mew=0.6)
+        if twin is not None:
+            line = twin[(twin["road_class"] == road_class) & (twin["speed"] == speed)].sort_values("cs")
+            holding.plot(line["cs"], line["dynamic_tire_load"], "-", lw=2.5, alpha=0.25, color=color)
+    comfort.set(xscale="log", yscale="log", xlabel="suspension damping cs [N s/m]",
+                ylabel="a_w, ISO 2631-1 Wk [m/s$^2$]", title="comfort (stars: least a_w)")
+    holding.set(xscale="log", yscale="log", xlabel="suspension damping cs [N s/m]",
+                ylabel="dynamic tire load r.m.s. / static [-]",
+                title="road holding (stars: least; wide lines: linear twin)")
+    for ax in (comfort, holding):
+        ax.grid(alpha=0.3, which="both")
+    comfort.legend(fontsize=7, ncol=3)
+    return comfort
 
 
 def _label(family, which):

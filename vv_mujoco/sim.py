@@ -164,9 +164,9 @@ class Simulator:
             states, sensors = states[0], sensors[0]
         else:
             states, sensors = self._closed_loop(run, controller, command)
-        traj = self.plant.trajectory(run["start"], states, sensors, run["z_now"])
-        carry = {"start": states[-1].copy(), "rate": run["rate"][-1].copy(),
-                 "airborne": self.plant.check_flights(traj.in_contact, None if carry is None else carry["airborne"])}
+        traj, airborne = self.plant.check_flights(self.plant.trajectory(run["start"], states, sensors, run["z_now"]),
+                                                  None if carry is None else carry["airborne"])
+        carry = {"start": states[-1].copy(), "rate": run["rate"][-1].copy(), "airborne": airborne}
         if "sunk" in run:
             carry["sunk"] = run["sunk"] - self.timestep * run["rate"].sum(axis=0)
         return traj, carry
@@ -280,9 +280,9 @@ class Simulator:
         runs = [self._inputs(p, r, nstep) for p, r in zip(plants, roads)]
         nthread = min(nthread or os.cpu_count() or 1, nbatch)
         states, sensors = self._rollout(plants, runs, nthread)
-        out = [p.trajectory(r["start"], s, y, r["z_now"]) for p, r, s, y in zip(plants, runs, states, sensors)]
-        for p, traj in zip(plants, out):
-            p.check_flights(traj.in_contact)
+        out = []
+        for p, r, s, y in zip(plants, runs, states, sensors):
+            out.append(p.check_flights(p.trajectory(r["start"], s, y, r["z_now"]))[0])
         return out
 
     def _plant_for(self, vehicle, road: RoadInput, cache: dict) -> Plant:

@@ -31,6 +31,9 @@ class Trajectory:
     in_contact : (nt, nc) whether the tire touches the road.
     actuator_force : (nt, nc) active suspension force, positive in extension [N].
     road : (nt, nc) road height under each corner [m].
+    notes : why the record may miss the validation bars, each also warned when the run was made: the plant's notes
+        (a timestep that does not resolve the fastest mode, a stiff friction or MR slope) and a wheel's flight too
+        long for the timestep; empty when nothing.
     """
 
     t: np.ndarray
@@ -49,6 +52,7 @@ class Trajectory:
     in_contact: np.ndarray
     actuator_force: np.ndarray
     road: np.ndarray
+    notes: tuple = ()
 
     def output(self, name: str) -> np.ndarray:
         """The record of a :class:`LinearModel` output name, e.g. ``"suspension_travel_fl"`` or ``"body_accel"``.

@@ -24,7 +24,7 @@ from .sim import Simulator
 
 __all__ = ["check_static", "check_eigenvalues", "check_frf", "check_bump", "check_separation",
            "check_contact_static", "check_random_road", "check_road_psd", "check_nonlinear", "frf_outputs",
-           "frf_error_summary", "validation_rows", "CROSS_COUPLED", "NEAR_ZERO"]
+           "frf_error_summary", "validation_rows", "road_rows", "contact_versus_point", "CROSS_COUPLED", "NEAR_ZERO"]
 
 
 def check_static(vehicle) -> dict:
@@ -176,7 +176,9 @@ def check_bump(vehicle, *, height: float = 0.05, length: float = 1.0, speed: flo
                duration: float = 2.0, tire: str = "point") -> dict:
     """A cosine bump (default 5 cm x 1 m at 10 m/s) vs the solve_ivp reference with unilateral tires.
 
-    Returns, per output, the maximum error over the record divided by the reference's peak magnitude. In contact
+    Returns ``max_error_over_peak``: per output of :func:`frf_outputs`, the maximum error over the record divided by
+    the reference's peak magnitude; ``airborne_time`` per corner [s] and the reference's contact events; and the
+    records: ``t`` [s], ``simulated`` and ``reference`` per output (about static equilibrium, SI units). In contact
     mode both sides drive the bump sampled on a 1 cm grid (obstacles shorter than about 1 m need <= 2 cm).
     """
     bump = CosineBump(height, length, start=1.0)
@@ -184,12 +186,14 @@ def check_bump(vehicle, *, height: float = 0.05, length: float = 1.0, speed: flo
         bump = _contact_road(bump, speed, duration)
     trajectory = Simulator(vehicle, bump, speed, tire=tire).run(duration)
     reference = reference_response(vehicle, bump, speed, trajectory.t)
-    errors = {}
-    for name in frf_outputs(vehicle):
-        ref = reference.output(name)
-        errors[name] = float(np.abs(trajectory.output(name) - ref).max() / np.abs(ref).max())
+    outputs = frf_outputs(vehicle)
+    simulated = {name: trajectory.output(name) for name in outputs}
+    recorded = {name: reference.output(name) for name in outputs}
+    errors = {name: float(np.abs(simulated[name] - recorded[name]).max() / np.abs(recorded[name]).max())
+              for name in outputs}
     airborne = {c: float((~trajectory.in_contact[:, j]).mean() * duration) for j, c in enumerate(trajectory.corners)}
-    return {"max_error_over_peak": errors, "airborne_time": airborne, "reference_events": reference.contact_events}
+    return {"max_error_over_peak": errors, "airborne_time": airborne, "reference_events": reference.contact_events,
+            "t": trajectory.t, "simulated": simulated, "reference": recorded, "tire": tire}
 
 
 def check_nonlinear(vehicle, road, speed, duration: float, *, command=None, timestep: float | None = None,
@@ -326,6 +330,16 @@ def check_road_psd(road_class: str = "C", *, length: float = 20000.0, dx: float 
             "variance_error": float(np.var(profile.z) / psd.variance() - 1.0)}
 
 
+def road_rows(classes: str = "ABCDEFGH", seeds=(0, 1, 2)) -> list:
+    """Rows ``(check, value, bar)`` of generated ISO 8608 profiles (20 km, dx 0.1 m) against their PSD, over the
+    road ``classes`` and ``seeds`` (``vv-mujoco validate``'s first table):
+    :func:`~vv_mujoco.validate.check_road_psd`'s worst third-octave ratio and band variance errors."""
+    roads = [check_road_psd(road_class, seed=seed) for road_class in classes for seed in seeds]
+    which = f"every class {classes[0]}-{classes[-1]}" if len(classes) > 1 else f"class {classes}"
+    return [(f"{which}: Welch / target in 1/3 octaves", max(r["band_ratio_error"] for r in roads), 0.1),
+            (f"{which}: band variance, rel. error", max(abs(r["variance_error"]) for r in roads), 0.05)]
+
+
 def _two_periods(profile: Profile) -> Profile:
     """A periodic profile (``z[-1] == z[0]``) repeated twice."""
     x = np.concatenate([profile.x[:-1], profile.x + profile.length])
@@ -333,47 +347,67 @@ def _two_periods(profile: Profile) -> Profile:
     return Profile(x, *tracks)
 
 
-def validation_rows(vehicle, *, freqs_hz=(0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0), contact: bool = True):
+def validation_rows(vehicle, *, freqs_hz=(0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0), contact=True, data=None):
     """Rows ``(check, worst measured value, acceptance bar)`` for one vehicle, yielded as each is computed (what
     ``vv-mujoco validate`` prints); a row passes when its value is at most its bar, and a bar of None marks a value
     reported without a claim. FRFs are judged by :func:`frf_error_summary` (cars with roll also under a pure roll
     input, opposite tracks), the bumps over the responses a bump under both tracks drives (:data:`CROSS_COUPLED`).
 
     With ``contact`` the hfield contact tire is checked too: statics in a grid cell and RMS over a random road, and
-    the bumps. The contact bumps hold their bar for one-corner models only: on the bicycle and full cars hfield
-    facet edges after a landing give one-step tire-force dips (several % of the peak), so there they are reported
-    without a bar.
+    the bumps; ``contact="statics"`` stops after the statics. The contact bumps hold their bar for one-corner models
+    only: on the bicycle and full cars hfield facet edges after a landing give one-step tire-force dips (several %
+    of the peak), so there they are reported without a bar.
+
+    ``data``, a dict, receives each check's full result as it runs (``"static"``, ``"eigenvalues"``, ``"frf"`` by
+    tracks, ``"bump"`` and ``"separation"`` by tire, ``"rms"`` by tire, ``"contact_static"``): what the validation
+    report draws its figures from.
     """
-    yield "static deflection / load, rel. error", max(check_static(vehicle).values()), 1e-3
-    yield "damped eigenvalues, rel. error", float(check_eigenvalues(vehicle)["rel_error"].max()), 5e-3
-    inputs = ("identical", "opposite") if "roll" in vehicle.layout().dofs else ("identical",)
-    for tracks in inputs:
-        frf = frf_error_summary(check_frf(vehicle, freqs_hz, tracks=tracks))
+    data = {} if data is None else data
+    data["static"] = check_static(vehicle)
+    yield "static deflection / load, rel. error", max(data["static"].values()), 1e-3
+    data["eigenvalues"] = check_eigenvalues(vehicle)
+    yield "damped eigenvalues, rel. error", float(data["eigenvalues"]["rel_error"].max()), 5e-3
+    data["frf"] = {}
+    for tracks in ("identical", "opposite") if "roll" in vehicle.layout().dofs else ("identical",):
+        data["frf"][tracks] = check_frf(vehicle, freqs_hz, tracks=tracks)
+        frf = frf_error_summary(data["frf"][tracks])
         label = "FRF 0.5-20 Hz" + (" roll input" if tracks == "opposite" else "")
         yield f"{label}: magnitude rel. error", frf["magnitude"], 1e-2
         yield f"{label}: phase error [deg]", frf["phase_deg"], 2.0
         yield f"{label}: near zeros, |error| / peak", frf["near_zero"], 1e-2
-    yield from _bump_rows(vehicle, "point", 2e-2)
-    rms = check_random_road(vehicle)
-    yield "class C road at 20 m/s, RMS rel. error", max(abs(v) for v in rms["rel_error"].values()), 2e-2
+    yield from _bump_rows(vehicle, data, "point", 2e-2)
+    rms = data["rms"] = {"point": check_random_road(vehicle)}
+    yield "class C road at 20 m/s, RMS rel. error", _worst_error(rms["point"]), 2e-2
     if not contact:
         return
-    cell = check_contact_static(vehicle)
+    cell = data["contact_static"] = check_contact_static(vehicle)
     yield "contact: static deflection in a grid cell", max(max(v.values()) for v in cell.values()), 1e-3
-    yield from _bump_rows(vehicle, "contact", 2e-2 if len(vehicle.layout().corners) == 1 else None)
-    crms = check_random_road(vehicle, tire="contact")
-    yield "contact: class C RMS vs analytic", max(abs(v) for v in crms["rel_error"].values()), 2e-2
-    yield ("contact: class C RMS vs point tire",
-           max(abs(crms["simulated"][n] / rms["simulated"][n] - 1.0) for n in rms["simulated"]), 1e-2)
+    if contact == "statics":
+        return
+    yield from _bump_rows(vehicle, data, "contact", 2e-2 if len(vehicle.layout().corners) == 1 else None)
+    rms["contact"] = check_random_road(vehicle, tire="contact")
+    yield "contact: class C RMS vs analytic", _worst_error(rms["contact"]), 2e-2
+    versus = max(abs(contact_versus_point(rms, n)) for n in rms["point"]["simulated"])
+    yield "contact: class C RMS vs point tire", versus, 1e-2
 
 
-def _bump_rows(vehicle, tire: str, bar: float | None):
+def contact_versus_point(rms: dict, name: str) -> float:
+    """The contact tire's simulated RMS of output ``name`` over the point tire's, minus 1 [-] (``rms`` by tire, as
+    :func:`validation_rows` keeps it)."""
+    return rms["contact"]["simulated"][name] / rms["point"]["simulated"][name] - 1.0
+
+
+def _worst_error(rms: dict) -> float:
+    return max(abs(v) for v in rms["rel_error"].values())
+
+
+def _bump_rows(vehicle, data: dict, tire: str, bar: float | None):
     """The bump and separating-bump rows of :func:`validation_rows` in one tire mode."""
     prefix = "contact: " if tire == "contact" else ""
-    bump = check_bump(vehicle, tire=tire)["max_error_over_peak"]
-    driven = [v for name, v in bump.items() if name not in CROSS_COUPLED["identical"]]
+    bump = data.setdefault("bump", {})[tire] = check_bump(vehicle, tire=tire)
+    driven = [v for name, v in bump["max_error_over_peak"].items() if name not in CROSS_COUPLED["identical"]]
     yield f"{prefix}bump 5 cm x 1 m at 10 m/s, max error / peak", max(driven), bar
-    separation = check_separation(vehicle, tire=tire)
+    separation = data.setdefault("separation", {})[tire] = check_separation(vehicle, tire=tire)
     yield f"{prefix}separating bump: airborne time, rel. error", _worst(separation, "airborne_error"), bar
     yield f"{prefix}separating bump: peak lift, rel. error", _worst(separation, "lift_error"), bar
 

@@ -16,8 +16,8 @@
 
 The generic n-DOF tools are in :mod:`vv_mujoco.mdof` and the chapter-6 one-DOF additions (Coulomb friction, ramp and
 polynomial inputs, exact settling time, step identification) in :mod:`vv_mujoco.sdof`. Everything here but
-:func:`~vv_mujoco.design.flat_ride.simulated_residual_pitch` is analytic and never imports MuJoCo. SI units; the sign
-convention of :mod:`vv_mujoco.params`.
+:func:`~vv_mujoco.design.flat_ride.simulated_residual_pitch` and :func:`~vv_mujoco.design.rms.simulated_design_chart`
+is analytic and never imports MuJoCo. SI units; the sign convention of :mod:`vv_mujoco.params`.
 """
 
 from . import absorber, families, flat_ride, invariant, rms, springs, time_response, white
@@ -27,15 +27,16 @@ from .families import OneEighthFamily, QuarterCarFamily
 from .flat_ride import (catch_up_speed, catch_up_time, coupling, dynamic_index, flat_ride_speed, olley_criteria,
                         pitch_response, residual_pitch, ride_frequencies, simulated_residual_pitch, uncoupled_rear_rate)
 from .invariant import invariant_frequencies, natural_frequencies
-from .rms import DesignChart, DesignCurve, comfort_optimal_damping, design_chart, design_curve, grid_design_curve
+from .rms import (DesignChart, DesignCurve, comfort_optimal_damping, design_chart, design_curve, grid_design_curve,
+                  simulated_design_chart)
 from .time_response import bump_design_chart, bump_design_curve, bump_response
 from .white import quarter_car_white_variances, white_velocity_intensity, white_velocity_road
 
 __all__ = ["absorber", "families", "flat_ride", "invariant", "rms", "springs", "time_response", "white",
-           "OneEighthFamily", "QuarterCarFamily", "DesignChart", "DesignCurve", "design_chart", "design_curve", "grid_design_curve",
-           "comfort_optimal_damping", "quarter_car_white_variances", "white_velocity_intensity",
-           "white_velocity_road", "bump_response", "bump_design_chart", "bump_design_curve", "natural_frequencies",
-           "invariant_frequencies", "den_hartog", "tune_absorber", "absorber_frf", "absorber_system",
-           "quarter_car_with_absorber", "quarter_car_with_seat", "coupling", "uncoupled_rear_rate", "dynamic_index",
-           "ride_frequencies", "olley_criteria", "catch_up_time", "catch_up_speed", "pitch_response", "residual_pitch",
-           "flat_ride_speed", "simulated_residual_pitch"]
+           "OneEighthFamily", "QuarterCarFamily", "DesignChart", "DesignCurve", "design_chart", "design_curve",
+           "grid_design_curve", "simulated_design_chart", "comfort_optimal_damping", "quarter_car_white_variances",
+           "white_velocity_intensity", "white_velocity_road", "bump_response", "bump_design_chart",
+           "bump_design_curve", "natural_frequencies", "invariant_frequencies", "den_hartog", "tune_absorber",
+           "absorber_frf", "absorber_system", "quarter_car_with_absorber", "quarter_car_with_seat", "coupling",
+           "uncoupled_rear_rate", "dynamic_index", "ride_frequencies", "olley_criteria", "catch_up_time",
+           "catch_up_speed", "pitch_response", "residual_pitch", "flat_ride_speed", "simulated_residual_pitch"]

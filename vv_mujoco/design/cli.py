@@ -13,7 +13,7 @@ import functools
 
 import numpy as np
 
-from .._checks import writable_path
+from .._checks import ParameterError, integer, positive, writable_path
 from ..presets import passenger_quarter_car
 
 __all__ = ["add_design_commands"]
@@ -108,6 +108,13 @@ def rms_command(args) -> int:
     from .white import white_velocity_road
 
     family, k_box, c_box = _family_and_box(args)
+    for name, value in zip(("--grid NK", "--grid NC"), args.grid):
+        integer(name, value, 1, 1000, "grid points")
+    if args.simulate:
+        if args.road != "iso":
+            raise ParameterError("--simulate drives MuJoCo over realizations of an ISO 8608 road: use --road iso")
+        integer("--seeds", args.seeds, 1, 10_000, "road realizations")
+        positive("--duration", args.duration, "s")
     if args.road == "iso":
         road = RoadPSD.iso8608(args.road_class, n_min=args.n_range[0], n_max=args.n_range[1])
         text = f"ISO 8608 class {args.road_class}, band {args.n_range[0]:g}-{args.n_range[1]:g} cycle/m"
@@ -122,10 +129,35 @@ def rms_command(args) -> int:
     curve = design_curve(family, road, args.speed, k_box, c_box, np.sort(budgets))
     print(f"{args.model}: {text}, {args.speed:g} m/s")
     code = _print_curve(curve, args.travel, "RMS")
-    chart = design_chart(family, np.geomspace(*k_box, 5), np.geomspace(*c_box, 15), road, args.speed)
+    springs, dampings = np.geomspace(*k_box, args.grid[0]), np.geomspace(*c_box, args.grid[1])
+    chart = design_chart(family, springs, dampings, road, args.speed)
+    if args.simulate:
+        _print_simulated(args, family, chart)
     b = int(np.argmin(np.abs(curve.travel_budget - args.travel * 1e-3)))
     _save(args.plot, lambda: plot_design_chart(chart, curve, optimum=b if np.isfinite(curve.accel[b]) else None))
     return code
+
+
+def _print_simulated(args, family, chart) -> None:
+    """The chart's grid simulated in MuJoCo on the same ISO 8608 road: its RMS beside the analytic chart's, and the
+    grid optimum of both at the travel budget."""
+    import time
+
+    from .rms import grid_design_curve, simulated_design_chart
+
+    start = time.perf_counter()
+    simulated = simulated_design_chart(family, chart.springs, chart.dampings, args.road_class, args.speed,
+                                       seeds=range(args.seeds), duration=args.duration,
+                                       skip=min(5.0, args.duration / 4), band=tuple(args.n_range), progress=True)
+    errors = [100 * np.nanmax(np.abs(getattr(simulated, k) / getattr(chart, k) - 1)) for k in ("accel", "travel")]
+    print(f"simulated in MuJoCo: {chart.accel.size} designs x {args.seeds} road seeds x {args.duration:g} s "
+          f"({time.perf_counter() - start:.1f} s wall); RMS against the analytic chart: worst accel "
+          f"{errors[0]:.2f} %, travel {errors[1]:.2f} %")
+    for kind, grid in (("simulated", simulated), ("analytic", chart)):
+        curve = grid_design_curve(grid, [args.travel * 1e-3])
+        text = (f"{curve.accel[0]:.4f} m/s^2, {_design_label(family, curve.spring[0], curve.damping[0])}"
+                if np.isfinite(curve.accel[0]) else "no grid design meets the budget")
+        print(f"{kind} grid optimum at {args.travel:g} mm RMS travel: {text}")
 
 
 @_plot_checked_first
@@ -268,6 +300,12 @@ def add_design_commands(subparsers) -> argparse.ArgumentParser:
     rms.add_argument("--f-max", type=float, default=25.0,
                      help="white road: upper band limit [Hz] (0: unbounded, quarter car only)")
     rms.add_argument("--speed", type=float, default=20.0, help="speed [m/s]")
+    rms.add_argument("--grid", type=int, nargs=2, default=[5, 15], metavar=("NK", "NC"),
+                     help="springs and dampings of the design chart (log spaced over the box)")
+    rms.add_argument("--simulate", action="store_true",
+                     help="also simulate the chart's grid in MuJoCo on realizations of the ISO road (vv.sweep)")
+    rms.add_argument("--seeds", type=int, default=4, help="with --simulate: road realizations per design")
+    rms.add_argument("--duration", type=float, default=60.0, help="with --simulate: simulated time per run [s]")
     rms.set_defaults(func=rms_command)
     _add_time_and_frequency_commands(sub)
     _add_flat_ride_command(sub)

@@ -7,7 +7,8 @@ PSD (:class:`~vv_mujoco.RoadPSD`, driven at a constant speed), this module compu
 * :func:`rms`: the RMS of the absolute body acceleration, the suspension travel (and the other outputs of the
   family) for many designs at once, by spectral integration ``sigma^2 = int |H(f)|^2 G(f) df`` of the closed-form
   FRFs, or by the closed forms for white road velocity where they exist;
-* :func:`design_chart`: the two RMS values over a grid of designs (the book's design chart);
+* :func:`design_chart`: the two RMS values over a grid of designs (the book's design chart), and
+  :func:`simulated_design_chart` the same measured in MuJoCo (a :mod:`vv_mujoco.sweep` over road realizations);
 * :func:`comfort_optimal_damping`: for each spring, the damping of least acceleration;
 * :func:`design_curve`: the *optimal design curve*, the least RMS acceleration for each RMS-travel budget over a box
   of designs, with the spring and damping that achieve it (the optimal damping the curve implies);
@@ -65,6 +66,7 @@ __all__ = [
     "DesignChart",
     "DesignCurve",
     "design_chart",
+    "simulated_design_chart",
     "comfort_optimal_damping",
     "design_curve",
     "grid_design_curve",
@@ -246,6 +248,64 @@ def design_chart(family, springs, dampings, road: RoadPSD, speed: float) -> Desi
     springs, dampings = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (springs, dampings))
     values = rms(family, springs[:, None], dampings[None, :], road, speed)
     return DesignChart(family, springs, dampings, values[ACCEL], values[TRAVEL], "rms")
+
+
+def simulated_design_chart(family, springs, dampings, road_class: str, speed: float, *, seeds=(0, 1),
+                           duration: float = 60.0, skip: float = 5.0, band=None, backend: str = "threads",
+                           workers: int | None = None, out=None, progress: bool = False) -> DesignChart:
+    """The design chart measured in MuJoCo: a :mod:`vv_mujoco.sweep` of the grid over ISO 8608 road realizations.
+
+    Each design (``family.vehicle(spring, damping)``) is driven from static equilibrium over the road realizations
+    ``seeds`` of class ``road_class`` (the same roads for every design) and measured after ``skip``; the chart holds
+    the RMS over all seeds' samples (``sqrt`` of the mean of the seeds' mean squares) of the unweighted body
+    acceleration (``accel_rms``) and of the suspension travel (``travel_rms``). On a road where the wheel stays in
+    contact it estimates :func:`design_chart` with ``RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1])``
+    (a finite record: a few percent of sampling scatter, shrinking as ``1 / sqrt(duration * len(seeds))``); where
+    the wheel leaves the road it measures what the linear chart cannot.
+
+    Parameters
+    ----------
+    family : OneEighthFamily or QuarterCarFamily
+    springs, dampings : array_like
+        1-D grids of the design variables (``wn`` [rad/s] and ``zeta`` [-], or ``ks`` [N/m] and ``cs`` [N s/m]).
+    road_class : str
+        ISO 8608 class ``A``-``H``.
+    speed : float
+        Speed [m/s], > 0.
+    seeds : sequence of int
+        Road realizations (>= 0).
+    duration, skip : float
+        Simulated time per run and the settling time left out [s].
+    band : (float, float), optional
+        Synthesis band [cycle/m] (default the ISO 8608 classification band, :data:`~vv_mujoco.roads.ISO8608_BAND`).
+    backend, workers, out, progress
+        As :func:`vv_mujoco.sweep.run` takes them (``out`` makes the study resumable).
+
+    Returns
+    -------
+    DesignChart
+        ``measure="rms"``; a design whose run diverged has NaN entries.
+
+    Warns
+    -----
+    RuntimeWarning
+        When some runs' accuracy is in doubt (from :func:`vv_mujoco.sweep.run`: an unresolved mode, a long flight).
+    """
+    from .. import sweep
+    from ..roads import ISO8608_BAND
+
+    family = check_family(family)
+    springs, dampings = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (springs, dampings))
+    names = family.spring_name, family.damping_name
+    variants = [sweep.Variant({names[0]: float(k), names[1]: float(c)}, family.vehicle(k, c))
+                for k in springs for c in dampings]
+    study = sweep.Study(variants, road_classes=[road_class], road_seeds=seeds, speeds=[speed], duration=duration,
+                        skip=skip, band=ISO8608_BAND if band is None else tuple(band))
+    table = sweep.run(study, out=out, backend=backend, workers=workers, progress=progress)
+    per_variant = len(table) // len(variants)  # runs are ordered variant first (Study.runs)
+    squares = table.assign(a2=table.accel_rms**2, z2=table.travel_rms**2).groupby(table.run // per_variant)
+    return DesignChart(family, springs, dampings, *(np.sqrt(squares[k].mean().to_numpy()).reshape(
+        springs.size, dampings.size) for k in ("a2", "z2")), "rms")
 
 
 def _golden_min(fun, lo, hi, iterations=48):

@@ -8,16 +8,16 @@ evaluation. Vehicle factors (``vehicle.randomize``) come from the environment's 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 
 import numpy as np
 
 from .. import roads
 from .._checks import ParameterError
+from ..variants import with_values
 from .spec import TRAIN_ROAD_SEEDS
 
-__all__ = ["Episode", "draw_episode", "make_road", "randomized_vehicle", "track_model", "RESET_OPTIONS", "MAX_SPEED"]
+__all__ = ["Episode", "draw_episode", "make_road", "randomized_vehicle", "RESET_OPTIONS", "MAX_SPEED"]
 
 RESET_OPTIONS = ("road", "road_class", "road_seed", "speed")
 """The keys ``reset(options=...)`` accepts."""
@@ -45,19 +45,6 @@ class Episode:
     def info(self) -> dict:
         """What ``reset`` returns as its info."""
         return {"road_class": self.road_class, "speed": self.speed, "road_seed": self.road_seed}
-
-
-def track_model(spec, layout):
-    """The right track relative to the left of a spec's road on ``layout``, as ``tracks`` of
-    :meth:`RoadPSD.sample <vv_mujoco.roads.RoadPSD.sample>` and :meth:`LQR.expected_cost
-    <vv_mujoco.control.LQR.expected_cost>` take it: None for one track, ``"identical"``, ``"independent"``, or the
-    isotropic-road coherence of the layout's track width (:func:`vv_mujoco.roads.coherence_model`)."""
-    if len(set(layout.tracks)) == 1:
-        return None
-    if spec.tracks == "coherence":
-        width = float(np.ptp([c.y for c in layout.corners]))
-        return functools.partial(roads.coherence_model, track_width=width)
-    return spec.tracks
 
 
 def draw_episode(config, layout, rng: np.random.Generator, road_seed: int | None, options: dict | None) -> Episode:
@@ -110,7 +97,7 @@ def make_road(config, layout, road_class: str, speed: float, road_seed: int) -> 
     count = max(2, int(math.ceil(reach / dx)))
     rng = np.random.default_rng(road_seed)
     psd = roads.RoadPSD.iso8608(road_class)
-    profile = psd.sample(count * dx, dx, rng, tracks=track_model(spec, layout), n_min=spec.band[0],
+    profile = psd.sample(count * dx, dx, rng, tracks=roads.track_model(spec.tracks, layout), n_min=spec.band[0],
                          n_max=spec.band[1])
     right = None if profile.z_right is None else profile.z_right - profile.z_right[0]
     profile = roads.Profile(profile.x, profile.z - profile.z[0], right)
@@ -126,16 +113,4 @@ def make_road(config, layout, road_class: str, speed: float, road_seed: int) -> 
 
 def randomized_vehicle(base, factors: dict):
     """``base`` with its fields scaled by ``factors`` (corner fields scale every corner together)."""
-    if not factors:
-        return base
-    corner_keys = {"mu", "ks", "cs", "kt", "ct"}
-    top = {}
-    for f in dataclasses.fields(base):
-        value = getattr(base, f.name)
-        if f.name in factors and isinstance(value, (int, float)):
-            top[f.name] = value * factors[f.name]
-        elif hasattr(value, "mu") and hasattr(value, "kt"):  # a Corner
-            scaled = {k: getattr(value, k) * factors[k] for k in corner_keys & factors.keys()}
-            if scaled:
-                top[f.name] = dataclasses.replace(value, **scaled)
-    return dataclasses.replace(base, **top)
+    return with_values(base, factors, scale=True) if factors else base

@@ -14,7 +14,6 @@ import os
 
 from .. import control, roads
 from .._checks import ParameterError
-from .episodes import track_model
 from .spec import EnvConfig, load_spec
 
 __all__ = ["lq_optimum", "task_road"]
@@ -40,7 +39,7 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
     -------
     float
         ``LQR(vehicle, reward.lq).expected_cost`` on ``RoadPSD.iso8608(road_class)`` over the spec's band, with its
-        track model (:func:`~vv_mujoco.envs.episodes.track_model`); with road preview in the observation,
+        track model (:func:`~vv_mujoco.roads.track_model`); with road preview in the observation,
         ``PreviewLQR(..., preview=observation.preview_distance, speed=speed).expected_cost`` (one-corner cars).
     """
     config = _config(spec)
@@ -61,9 +60,9 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
 
 def task_road(config, road_class: str):
     """``(psd, tracks)``: the RoadPSD of ``road_class`` over the spec's band [cycle/m] and the right track relative to
-    the left (:func:`~vv_mujoco.envs.episodes.track_model`), as the expected costs of the spec's task take them."""
+    the left (:func:`~vv_mujoco.roads.track_model`), as the expected costs of the spec's task take them."""
     band = config.road.band
-    tracks = track_model(config.road, config.vehicle.make().layout()) or "identical"
+    tracks = roads.track_model(config.road.tracks, config.vehicle.make().layout()) or "identical"
     return roads.RoadPSD.iso8608(road_class, n_min=band[0], n_max=band[1]), tracks
 
 

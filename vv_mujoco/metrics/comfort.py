@@ -182,7 +182,7 @@ def vdv(signal, fs: float, weighting: str | None = "k", *, skip: float = 0.0) ->
     """
     x, rate = _weighted_series(signal, fs, weighting)
     x = x[first_sample(skip, rate, x.size):]
-    return float((np.sum(x**4) / rate) ** 0.25)
+    return float((np.sum(np.square(np.square(x))) / rate) ** 0.25)
 
 
 def crest_factor(signal, fs: float, weighting: str | None = "k", *, skip: float = 0.0) -> float:

@@ -41,7 +41,8 @@ class RideMetricsStream:
     -----
     With ``N`` the samples kept and ``a_w(t)`` the weighted acceleration (the filter run from rest over the whole
     run): ``a_w = sqrt(sum a_w^2 / N)`` (ISO 2631-1 Eq. 1), ``vdv = (sum a_w^4 / fs)^(1/4)`` (Eq. 5),
-    ``crest_factor = max |a_w| / a_w`` (6.2.1), and per corner ``travel_rms = sqrt(sum x^2 / N)``,
+    ``crest_factor = max |a_w| / a_w`` (6.2.1), ``accel_rms = sqrt(sum a^2 / N)`` of the unweighted acceleration,
+    and per corner ``travel_rms = sqrt(sum x^2 / N)``,
     ``dynamic_tire_load = sqrt(sum (F - F_static)^2 / N) / F_static``, ``separation_fraction`` the share of
     samples out of contact and ``travel_use`` the peak |travel| over the limit.
 
@@ -83,17 +84,18 @@ class RideMetricsStream:
         self._seen += accel.size
         if i0 >= accel.size:
             return
-        aw, travel, contact = weighted[i0:], travel[i0:], contact[i0:]
+        aw, accel, travel, contact = weighted[i0:], accel[i0:], travel[i0:], contact[i0:]
         static = np.asarray(trajectory.static_tire_force, dtype=float)
         dynamic = tire[i0:] - static
         if self._sums is None:
-            self._sums = {"n": 0, "aw2": 0.0, "aw4": 0.0, "peak": 0.0, "travel2": 0.0, "dynamic2": 0.0,
+            self._sums = {"n": 0, "aw2": 0.0, "aw4": 0.0, "a2": 0.0, "peak": 0.0, "travel2": 0.0, "dynamic2": 0.0,
                           "airborne": 0, "travel_peak": 0.0, "static": static,
                           "labels": corner_labels(getattr(trajectory, "corners", None), travel.shape[1])}
         s = self._sums
         s["n"] += aw.size
         s["aw2"] += float(np.sum(aw * aw))
-        s["aw4"] += float(np.sum(aw**4))
+        s["aw4"] += float(np.sum(np.square(np.square(aw))))
+        s["a2"] += float(np.sum(accel * accel))
         s["peak"] = max(s["peak"], float(np.max(np.abs(aw))))
         s["travel2"] = s["travel2"] + np.sum(travel * travel, axis=0)
         s["dynamic2"] = s["dynamic2"] + np.sum(dynamic * dynamic, axis=0)
@@ -101,9 +103,9 @@ class RideMetricsStream:
         s["travel_peak"] = np.maximum(s["travel_peak"], np.max(np.abs(travel), axis=0))
 
     def result(self) -> dict[str, float]:
-        """The metrics so far: ``a_w`` [m/s^2], ``vdv`` [m/s^1.75], ``crest_factor``, and per corner (keys
-        suffixed ``_<corner>``) ``travel_rms`` [m], ``dynamic_tire_load``, ``separation_fraction`` and, with a
-        travel limit, ``travel_use``; the crest factor is NaN for an identically zero acceleration."""
+        """The metrics so far: ``a_w`` [m/s^2], ``vdv`` [m/s^1.75], ``crest_factor``, ``accel_rms`` [m/s^2], and per
+        corner (keys suffixed ``_<corner>``) ``travel_rms`` [m], ``dynamic_tire_load``, ``separation_fraction``
+        and, with a travel limit, ``travel_use``; the crest factor is NaN for an identically zero acceleration."""
         s = self._sums
         if s is None:
             raise ParameterError(f"no samples after skip yet ({self._seen} seen, {self.skip} skipped): update "
@@ -111,7 +113,7 @@ class RideMetricsStream:
         n = s["n"]
         rms = math.sqrt(s["aw2"] / n)
         out = {"a_w": rms, "vdv": (s["aw4"] / self.fs) ** 0.25,
-               "crest_factor": s["peak"] / rms if rms > 0.0 else math.nan}
+               "crest_factor": s["peak"] / rms if rms > 0.0 else math.nan, "accel_rms": math.sqrt(s["a2"] / n)}
         per_corner = {"travel_rms": np.sqrt(s["travel2"] / n),
                       "dynamic_tire_load": np.sqrt(s["dynamic2"] / n) / s["static"],
                       "separation_fraction": s["airborne"] / n}

@@ -317,8 +317,9 @@ def ride_metrics(trajectory, *, travel_limit=None, compression_limit=None, rebou
     Returns
     -------
     dict
-        ``a_w``, ``mtvv`` (linear, tau = 1 s) [m/s^2], ``vdv`` [m/s^1.75], ``crest_factor``, and per corner (key
-        suffixed ``_<corner>`` when the corner has a name): ``travel_rms`` [m], ``travel_use``,
+        ``a_w``, ``mtvv`` (linear, tau = 1 s) [m/s^2], ``vdv`` [m/s^1.75], ``crest_factor``, ``accel_rms`` (the
+        unweighted body acceleration's r.m.s. [m/s^2], the measure of the book's design charts, §8.4), and per
+        corner (key suffixed ``_<corner>`` when the corner has a name): ``travel_rms`` [m], ``travel_use``,
         ``dynamic_tire_load``, ``separation_fraction``, ``bump_compression``, ``bump_rebound`` (counts),
         ``actuator_power_net``, ``actuator_power_positive``, ``actuator_power_absorbed`` [W] and
         ``actuator_energy_positive`` [J]. Limit-dependent keys appear only when the limit is given; the crest
@@ -341,7 +342,8 @@ def ride_metrics(trajectory, *, travel_limit=None, compression_limit=None, rebou
     aw = weighted(accel, fs, weighting)[i0:]
     rms = float(np.sqrt(np.mean(aw * aw)))
     out = {"a_w": rms, "mtvv": mtvv(aw, fs, None), "vdv": vdv(aw, fs, None),
-           "crest_factor": float(np.max(np.abs(aw)) / rms) if rms > 0.0 else math.nan}
+           "crest_factor": float(np.max(np.abs(aw)) / rms) if rms > 0.0 else math.nan,
+           "accel_rms": float(np.sqrt(np.mean(accel[i0:] ** 2)))}
 
     travel, tire, force, contact, rate = travel[i0:], tire[i0:], force[i0:], contact[i0:], rate[i0:]
     per_corner = {

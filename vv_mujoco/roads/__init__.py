@@ -4,8 +4,8 @@ Pure numpy/scipy (never imports MuJoCo). SI units: distances and heights [m], sp
 displacement PSDs [m^3] (m^2 per cycle/m).
 
 * :mod:`~vv_mujoco.roads.spectra`: :class:`RoadPSD`, the ISO 8608 displacement PSD ``Gd(n) = Gd(n0) (n/n0)^-w``
-  with its classes and random-phase synthesis; the two-track coherence :func:`coherence_model` and
-  :func:`track_ratio`.
+  with its classes and random-phase synthesis; the two-track coherence :func:`coherence_model`,
+  :func:`track_ratio` and a vehicle's :func:`track_model`.
 * :mod:`~vv_mujoco.roads.events`: exact height functions ``z(x)`` with exact ``slope(x)`` (:class:`CosineBump`,
   :class:`HalfSineBump`, :class:`SpeedHump`, :class:`Pothole`, :class:`Step`, :class:`Ramp`, :class:`Sine`,
   :class:`SweptSine`) and their sum (:func:`compose`, :class:`Composite`).
@@ -26,7 +26,8 @@ Transportation Research Record 1501, 1-12 and ASTM E1926 (IRI); Kamash & Robson 
 from .analysis import IRI_SPEED, iri, iso8608_class, welch_psd
 from .events import Composite, CosineBump, HalfSineBump, Pothole, Ramp, Sine, SpeedHump, Step, SweptSine, compose
 from .profiles import Profile, envelope, load_profile, sampled, taper
-from .spectra import ISO8608_BAND, ISO8608_CLASSES, RoadPSD, check_psd, coherence_model, track_ratio
+from .spectra import (ISO8608_BAND, ISO8608_CLASSES, RoadPSD, check_psd, coherence_model, track_model,
+                      track_ratio)
 
 __all__ = [
     "ISO8608_BAND",
@@ -45,6 +46,7 @@ __all__ = [
     "SweptSine",
     "Composite",
     "coherence_model",
+    "track_model",
     "track_ratio",
     "compose",
     "sampled",

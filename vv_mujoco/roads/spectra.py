@@ -13,6 +13,7 @@ J. Sound Vib. 57(1), 89-100.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -26,7 +27,7 @@ from ..bounds import MAX_ROAD_PSD, MAX_WAVINESS, SPATIAL_FREQUENCY_RANGE
 from ._common import assign, scalar_like
 from .profiles import Profile
 
-__all__ = ["ISO8608_BAND", "ISO8608_CLASSES", "ISO8608_N0", "RoadPSD", "check_psd", "coherence_model",
+__all__ = ["ISO8608_BAND", "ISO8608_CLASSES", "ISO8608_N0", "RoadPSD", "check_psd", "coherence_model", "track_model",
            "spatial_frequency", "track_ratio"]
 
 ISO8608_CLASSES: Mapping[str, float] = MappingProxyType(
@@ -347,6 +348,30 @@ def check_psd(road) -> RoadPSD:
     if not isinstance(road, RoadPSD):
         raise ParameterError(f"road must be a vv_mujoco.RoadPSD (e.g. RoadPSD.iso8608('C')), got {shown(road)}")
     return road
+
+
+def track_model(tracks, layout):
+    """The right track relative to the left on a vehicle, as ``tracks`` of :meth:`RoadPSD.sample` and the expected
+    costs of :class:`~vv_mujoco.control.LQR` take it.
+
+    Parameters
+    ----------
+    tracks : "identical", "independent", "coherence", float or callable
+        The right track's model (as :meth:`RoadPSD.sample` takes it); ``"coherence"`` is the isotropic-road
+        :func:`coherence_model` of the layout's track width [m] (the largest lateral distance between corners).
+    layout : Layout
+        The vehicle's layout (:meth:`QuarterCar.layout <vv_mujoco.QuarterCar.layout>`, ...).
+
+    Returns
+    -------
+    None for a vehicle on one track, else ``tracks`` (the coherence model bound to the track width).
+    """
+    if len(set(layout.tracks)) == 1:
+        return None
+    if tracks == "coherence":
+        width = float(np.ptp([c.y for c in layout.corners]))
+        return functools.partial(coherence_model, track_width=width)
+    return tracks
 
 
 def track_ratio(tracks, n) -> np.ndarray | None:
