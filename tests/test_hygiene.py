@@ -9,7 +9,8 @@ nothing in the package cites a file outside the repository.
   ``env.unwrapped._p`` and ``vv_mujoco.sim._Plant``. It also catches reaches into an object of a private class held
   by another module: ``self.plant = _Plant(...)`` in one module makes ``sim.plant`` from any other module a reach.
 * Outside files: a string or comment naming ``shared/refs``, ``../shared``, an absolute ``/work/`` path, or a ``*.md``
-  file that does not exist in the repository.
+  document (a path with its folder, ``docs/x.md``, or an upper-case name, ``README.md``) that does not exist in the
+  repository; a bare lower-case name (``benchmark.md``) is a file the code writes, not a citation.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ PACKAGE = ROOT / "vv_mujoco"
 
 _ALLOWED_PRIVATE = {"_replace", "_asdict", "_fields", "_make"}  # the documented namedtuple API
 _OUTSIDE = re.compile(r"shared/refs|\.\./shared|/work/")
-_MARKDOWN = re.compile(r"[\w./-]*\w\.md\b")
+_MARKDOWN = re.compile(r"(?:[\w.-]+/)+[\w.-]*\w\.md\b|\b[A-Z][A-Z0-9_]*\.md\b")
 
 
 def _is_private(name: str) -> bool:
@@ -136,6 +137,12 @@ def test_no_reference_to_files_outside_the_repository(path):
         bad += [f"{lineno}: {name} (no such file in the repository)" for name in _MARKDOWN.findall(line)
                 if not (ROOT / name).is_file()]
     assert not bad, "\n".join(bad)
+
+
+def test_the_document_rule_flags_cited_documents_not_written_files():
+    """Asserts the *.md rule picks up documents cited by folder or upper-case name and passes a written file's name."""
+    line = "see docs/missing.md and NOTES.md; writes DIR/../x and benchmark.md"
+    assert _MARKDOWN.findall(line) == ["docs/missing.md", "NOTES.md"]
 
 
 def test_the_checker_catches_known_offences(tmp_path):

@@ -1,5 +1,5 @@
-"""Command line: ``vv-mujoco demo``, ``validate``, ``report``, ``rollout``, ``separation``, ``hysteresis`` and
-``design ...``.
+"""Command line: ``vv-mujoco demo``, ``validate``, ``report``, ``rollout``, ``separation``, ``hysteresis``,
+``benchmark`` (:mod:`vv_mujoco.envs.benchmark_cli`) and ``design ...`` (:mod:`vv_mujoco.design.cli`).
 
 The CLI is thin: it calls :mod:`vv_mujoco.validate` or the environments of :mod:`vv_mujoco.envs` and prints; errors
 of the package print one line and exit 2. Output files are checked (their folders created) before any work is done.
@@ -16,6 +16,7 @@ import numpy as np
 from . import presets
 from ._checks import ParameterError, writable_path
 from .design.cli import add_design_commands
+from .envs.benchmark_cli import add_benchmark_command
 
 PRESETS = tuple(presets.__all__)
 """The parameter sets of :mod:`vv_mujoco.presets`, by function name (``--model`` choices)."""
@@ -259,7 +260,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--quick", action="store_true", help="one preset (passenger_quarter_car), point tire and the "
                                                           "contact statics, fewer FRF frequencies (about 20 s)")
     rep.add_argument("--benchmark", default=None, metavar="PATH.json",
-                     help="also show the table of scripts/suspension_benchmark.py --out PATH.json")
+                     help="also show the table of vv-mujoco benchmark (its DIR/benchmark.json)")
     rep.set_defaults(func=report_command)
     roll = sub.add_parser("rollout", help="run a policy in an environment headless; metrics and an mp4",
                           formatter_class=fmt)
@@ -305,6 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
     hys.add_argument("--freqs", type=float, nargs="+", default=[0.5, 1.0, 2.0, 4.0], help="frequencies [Hz]")
     hys.add_argument("--plot", default="vv_hysteresis.png", help="output image path")
     hys.set_defaults(func=hysteresis_command)
+    add_benchmark_command(sub)
     add_design_commands(sub)
     return parser
 

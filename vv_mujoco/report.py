@@ -9,7 +9,7 @@ body acceleration, travel and tire force (MuJoCo's sine dwells on the twin's cur
 response against the ``solve_ivp`` reference, random-road RMS against the twin, the separation map with its
 analytic limit ``Y_sep(f)`` (one-corner models, Jazar & Marzbani 2024, ch. 14), the damper hysteresis loops
 (ch. 2.3) and the contact-mode checks; then the generated ISO 8608 roads against their PSD, and optionally the
-suspension benchmark's table (the JSON of ``scripts/suspension_benchmark.py --out``).
+suspension benchmark's table (the ``benchmark.json`` of ``vv-mujoco benchmark --out DIR``).
 
 Every checked number stands beside its bar; a row that misses it has the CSS class ``miss`` (red), one that meets
 it ``pass``, and a row without a bar is ``reported`` only. Each check runs once: ``validation_rows`` yields the
@@ -104,21 +104,21 @@ def _progress_line(name: str, value: float, bar: float | None, start: float) -> 
 
 
 def read_benchmark(path) -> dict:
-    """The JSON that ``scripts/suspension_benchmark.py --out`` writes: ``machine``, ``seconds``, ``seeds``,
+    """The ``benchmark.json`` that ``vv-mujoco benchmark --out DIR`` writes: ``machine``, ``seconds``, ``seeds``,
     ``episode_seconds`` and ``rows`` (each a :class:`vv_mujoco.envs.benchmark.Score` as a dict); a
     ParameterError when the file is missing or is not that JSON."""
     path = Path(path)
     if not path.is_file():
         raise ParameterError(f"benchmark file {str(path)!r} not found (write it with "
-                             "python scripts/suspension_benchmark.py --out PATH.json)")
+                             "vv-mujoco benchmark --out DIR: DIR/benchmark.json)")
     try:
         scores = json.loads(path.read_text(encoding="utf-8"))
         fields = {f.name for f in dataclasses.fields(_score_class())}
         if not all(fields <= set(row) for row in scores["rows"]):
             raise KeyError(f"rows need {sorted(fields)}")
     except (ValueError, KeyError, TypeError) as error:
-        raise ParameterError(f"benchmark file {str(path)!r} is not the JSON of scripts/suspension_benchmark.py "
-                             f"--out: {error}") from None
+        raise ParameterError(f"benchmark file {str(path)!r} is not the benchmark.json of vv-mujoco "
+                             f"benchmark: {error}") from None
     return scores
 
 
@@ -404,7 +404,7 @@ def _benchmark_html(scores: dict) -> str:
     """The suspension benchmark's rows (no bars: reported)."""
     rows = [row_html(r["policy"], r["fraction"], None, r["env_id"], r["road_class"], r["speed"], r["cost"],
                      r["cost_ci"], r["expected"], r["fraction_ci"]) for r in scores["rows"]]
-    return (f"<p>From scripts/suspension_benchmark.py: {scores.get('seeds', '?')} held-out roads of "
+    return (f"<p>From vv-mujoco benchmark: {scores.get('seeds', '?')} held-out roads of "
             f"{scores.get('episode_seconds', '?')} s per condition. Mean cost per step [m^2/s^4] and the fraction of "
             "the optimal improvement [-] with their 95 % confidence half-widths; the twin's expected cost of the "
             "linear controllers. Reported without bars.</p>"
@@ -475,7 +475,7 @@ def write_report(out_dir, *, quick: bool = False, benchmark=None, progress=None)
         Check :data:`QUICK_PRESET` only (point tire, the contact tire's statics, :data:`QUICK_FREQS_HZ`; about
         20 s), instead of every preset with every check of ``vv-mujoco validate``.
     benchmark : str or os.PathLike, optional
-        The JSON of ``scripts/suspension_benchmark.py --out``, shown as a table (:func:`read_benchmark`).
+        The ``benchmark.json`` of ``vv-mujoco benchmark --out DIR``, shown as a table (:func:`read_benchmark`).
     progress : callable, optional
         ``progress(line)`` receives a line per computed row.
 
