@@ -1,6 +1,6 @@
 """``vv-mujoco benchmark``: a rerun with the same seeds reproduces every number bit for bit; the JSON, the CSV and the
-Markdown table hold the same rows; the JSON is what ``vv-mujoco report --benchmark`` reads; bad options exit 2 with
-one line naming the option and what is allowed.
+Markdown tables hold the same rows; the JSON is what ``vv-mujoco report --benchmark`` reads; the envelope figure is
+written; bad options exit 2 with one line naming the option and what is allowed.
 
 The physics of the scores (the LQR near its analytic optimum, above the tuned skyhook) is asserted on
 ``envs.benchmark.score`` in ``tests/test_envs.py``.
@@ -10,6 +10,7 @@ import csv
 import json
 
 import pytest
+from matplotlib.image import imread
 
 from vv_mujoco import cli, report
 
@@ -22,24 +23,34 @@ def _run(out) -> dict:
 
 
 def test_a_rerun_reproduces_every_number_and_the_three_files_agree(tmp_path):
-    """Asserts two runs of the quick suite give identical rows, the CSV's rows parse to the JSON's values exactly,
-    the Markdown table shows each policy's fraction and its half-width to 2 decimals, and report.read_benchmark
-    accepts the JSON."""
+    """Asserts two runs of the quick suite give identical rows on one condition of each suite, the CSV's rows parse
+    to the JSON's values exactly, the Markdown tables show the fraction of the optimum on the linear suite and the
+    cost reduction on the nonlinear ones to 2 decimals with their half-widths, report.read_benchmark accepts the
+    JSON, and the envelope figure decodes to a picture that is not blank."""
     first, second = _run(tmp_path / "a"), _run(tmp_path / "b")
     assert first["rows"] == second["rows"]
     rows = first["rows"]
-    assert {r["policy"] for r in rows} == {"passive", "skyhook", "hybrid", "groundhook", "lqr"}
-    assert {(r["road_class"], r["speed"], r["seeds"]) for r in rows} == {("C", 20.0, 3)}
+    assert {r["policy"] for r in rows} == {"passive", "skyhook", "hybrid", "groundhook", "lqr", "clipped_optimal"}
+    assert {(r["suite"], r["road_class"], r["speed"], r["seeds"]) for r in rows} == {
+        ("linear", "C", 20.0, 3), ("events", "B", 10.0, 3), ("rough", "E", 20.0, 3)}
     with open(tmp_path / "a" / "benchmark.csv", newline="") as handle:
         table = list(csv.DictReader(handle))
-    assert [{k: (v if k in ("env_id", "road_class", "policy") else float(v)) for k, v in r.items()} for r in table] \
+    text = ("env_id", "suite", "road_class", "policy")
+    assert [{k: v if k in text else None if v == "" else float(v) for k, v in r.items()} for r in table] \
         == [{k: float(v) if isinstance(v, (int, float)) else v for k, v in r.items()} for r in rows]
-    lines = (tmp_path / "a" / "benchmark.md").read_text().splitlines()
-    header = [c.strip() for c in lines[0].strip("|").split("|")]
-    cells = [c.strip() for c in lines[2].strip("|").split("|")]
-    assert header[3:] == [r["policy"] for r in rows] and cells[:3] == [f"`{TASK}`", "C", "20"]
-    assert cells[3:] == [f"{r['fraction']:.2f} +- {r['fraction_ci']:.2f}" for r in rows]
+    assert all(r["fraction"] is None and r["optimum"] is None for r in rows if r["suite"] != "linear")
+    fraction, reduction = (tmp_path / "a" / "benchmark.md").read_text().split("Cost reduction")
+    cells = [[[c.strip() for c in line.strip("|").split("|")] for line in part.splitlines() if line.startswith("| `")]
+             for part in (fraction, reduction)]
+    for row, suite, key in ((cells[0][0], "linear", "fraction"), (cells[1][0], "events", "improvement"),
+                            (cells[1][1], "rough", "improvement")):
+        mine = [r for r in rows if r["suite"] == suite]
+        assert row[:4] == [f"`{TASK}`", suite, mine[0]["road_class"], f"{mine[0]['speed']:g}"]
+        assert row[4] == f"{mine[0]['separation']:.3f}"  # the passive car's lift-off share
+        assert row[5:] == [f"{r[key]:.2f} +- {r[key + '_ci']:.2f}" for r in mine]
     assert report.read_benchmark(tmp_path / "a" / "benchmark.json")["rows"] == rows
+    image = imread(tmp_path / "a" / "envelope_QuarterCarActiveLQ-v0.png")  # the envelope figure decodes, not blank
+    assert image.shape[0] > 300 and image[..., :3].std() > 0.05
 
 
 @pytest.mark.parametrize("argv, message", [

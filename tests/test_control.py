@@ -13,7 +13,8 @@ import scipy.linalg
 from conftest import QUARTER_CARS
 
 import vv_mujoco as vv
-from vv_mujoco.control import LQR, Groundhook, Hybrid, Passive, PreviewLQR, Skyhook, tuned_hook
+from vv_mujoco.control import (LQR, ClippedOptimal, Groundhook, Hybrid, Passive, PreviewLQR, Skyhook,
+                               performance_envelope, tuned_hook)
 
 CARS = {k: QUARTER_CARS[k] for k in ("passenger", "mathworks")}
 WEIGHTS = {"body_accel": 1.0, "suspension_travel": 1e4, "tire_deflection": 1e5, "force": 1e-8}
@@ -421,14 +422,15 @@ SEMI = {
     "ground_continuous": lambda car: Groundhook(2500.0, mode="continuous", vehicle=car, c_min=300.0, c_max=4000.0),
     "hybrid_on_off": lambda car: Hybrid(0.7, 2500.0, mode="on_off", vehicle=car, c_min=300.0, c_max=4000.0),
     "hybrid_continuous": lambda car: Hybrid(0.7, 2500.0, mode="continuous", vehicle=car, c_min=300.0, c_max=4000.0),
+    "clipped_optimal": lambda car: ClippedOptimal(LQR(car, WEIGHTS), car, 300.0, 4000.0),
 }
 
 
 @pytest.mark.parametrize("name", list(SEMI))
 def test_semi_active_damping_stays_in_range_and_the_damper_only_dissipates(name):
     """Asserts over 4 s of class C road at 20 m/s: c(t) in [c_min, c_max] (on-off: only the two bounds, both used;
-    continuous: c_max and interior values used), and the total damper force -cs v_r + u applied by MuJoCo equals -c v_r (1e-9) and is dissipative,
-    F v_r <= 0."""
+    continuous and clipped optimal: c_max and interior values used), and the total damper force -cs v_r + u applied
+    by MuJoCo equals -c v_r (1e-9) and is dissipative, F v_r <= 0."""
     car = CARS["passenger"]
     controller = SEMI[name](car)
     log = []
@@ -441,13 +443,83 @@ def test_semi_active_damping_stays_in_range_and_the_damper_only_dissipates(name)
     c, v_r = np.array(log).T
     assert c.min() >= 300.0 and c.max() <= 4000.0
     assert (c == 4000.0).any()  # the clip is exercised
-    if name.endswith("continuous"):
-        assert ((c > 300.0) & (c < 4000.0)).any()
-    else:
+    if name.endswith("on_off"):
         assert (c == 300.0).any() and set(np.unique(c)) == {300.0, 4000.0}
+    else:
+        assert ((c > 300.0) & (c < 4000.0)).any()
     force = -car.cs * v_r + traj.actuator_force[:, 0]
     np.testing.assert_allclose(force, -c * v_r, atol=1e-9 * np.abs(force).max())
     assert (force * v_r).max() <= 0.0
+
+
+def test_clipped_optimal_gives_the_lqr_force_where_a_damper_can_and_the_nearest_damper_force_elsewhere():
+    """Asserts over 4 s of class C road at 20 m/s, at every step: the suspension force applied by MuJoCo,
+    -cs v_r + u, is the force of the damper range [300, 4000] N s/m closest to the LQR's wanted force
+    f* = u_LQR - cs v_r (a brute-force search over 4001 coefficients, to 1e-9 of the force scale); it equals f*
+    wherever f* is dissipative and inside the range, which happens at a share of the steps and not at all of them;
+    and the clipped-optimal car lies between the passive car and the LQR in the LQR's own cost (Tseng & Hrovat 2015:
+    semi-active between passive and active), over 20 s."""
+    car = CARS["passenger"]
+    lqr = LQR(car, WEIGHTS)
+    controller = ClippedOptimal(lqr, car, 300.0, 4000.0)
+    log = []
+
+    def record(t, state):
+        log.append((lqr(t, state)[0] - car.cs * state.travel_rate[0], state.travel_rate[0]))
+        return controller(t, state)
+
+    road = ISO_C.sample(500.0, 0.01, seed=3)
+    traj = vv.Simulator(car, road, 20.0).run(4.0, controller=record)
+    wanted, v_r = np.array(log).T
+    force = -car.cs * v_r + traj.actuator_force[:, 0]
+    grid = -np.linspace(300.0, 4000.0, 4001)[None, :] * v_r[:, None]
+    nearest = np.abs(grid - wanted[:, None]).min(axis=1)
+    scale = np.abs(wanted).max()
+    assert (np.abs(force - wanted) <= nearest + 1e-9 * scale).all()
+    followed = np.abs(force - wanted) <= 1e-9 * scale
+    assert 0.05 < followed.mean() < 0.95
+    costs = {}
+    for name, ctrl in (("passive", None), ("clipped", controller), ("lqr", lqr)):
+        run = vv.Simulator(car, road, 20.0).run(20.0, controller=ctrl)
+        costs[name] = sum(np.mean(run.output(out) ** 2) * w for out, w in (
+            ("body_accel", 1.0), ("suspension_travel", 1e4))) + 1e5 * np.mean(
+            ((run.tire_force[:, 0] - run.static_tire_force[0]) / car.kt) ** 2) + 1e-8 * np.mean(
+            run.actuator_force[:, 0] ** 2)
+    assert costs["lqr"] < costs["clipped"] < costs["passive"]
+
+
+def test_performance_envelope_lq_points_hold_the_passive_travel_and_beat_it_in_their_own_cost():
+    """Asserts on the passenger quarter car, class C at 20 m/s over the ISO band: the passive curve at the car's own
+    cs is LinearModel.rms (1e-9; the twin's RMS, another path than the LQR's); every LQ and preview-LQ point has the
+    passive travel (1e-8) and, in its own cost a^2 + w_t d^2 + w_u F^2 (d the tire deflection), is no worse than
+    the passive car of that travel (which is a linear feedback too), and the preview point no worse than the LQ
+    point of the same weights (the LQ controller is a feasible preview controller); the LQ curve trades comfort for
+    road holding monotonically."""
+    car = CARS["passenger"]
+    road = vv.RoadPSD.iso8608("C", n_min=0.011, n_max=2.83)
+    curves = performance_envelope(car, road, 20.0, weights=WEIGHTS, preview=1.0, points=5, damping=(0.5, 2.0))
+    passive = curves["passive"]
+    twin = vv.LinearModel(car).rms(road, 20.0, outputs=["body_accel", "suspension_travel", "tire_force"])
+    static = vv.LinearModel(car).static_loads()["tire"]
+    middle = int(np.argmin(np.abs(passive.parameter - car.cs)))
+    assert passive.parameter[middle] == pytest.approx(car.cs, rel=1e-12)
+    assert passive.accel_rms[middle] == pytest.approx(twin["body_accel"], rel=1e-9)
+    assert passive.travel_rms[middle] == pytest.approx(twin["suspension_travel"], rel=1e-9)
+    assert passive.tire_load[middle] == pytest.approx(twin["tire_force"] / static, rel=1e-9)
+
+    def cost(curve, w_t):
+        d = curve.tire_load * static / car.kt
+        return curve.accel_rms**2 + w_t * d**2 + WEIGHTS["force"] * curve.force_rms**2
+
+    lq, preview = curves["lq"], curves["preview_lq"]
+    for curve in (lq, preview):
+        assert np.isfinite(curve.accel_rms).all()
+        np.testing.assert_allclose(curve.travel_rms, twin["suspension_travel"], rtol=1e-8)
+    w_t = lq.parameter
+    d_passive = twin["tire_force"] / car.kt
+    assert (cost(lq, w_t) <= twin["body_accel"]**2 + w_t * d_passive**2).all()
+    assert (cost(preview, w_t) <= cost(lq, w_t) * (1 + 1e-9)).all()
+    assert (np.diff(lq.accel_rms) > 0).all() and (np.diff(lq.tire_load) < 0).all()
 
 
 @pytest.mark.parametrize("mode", ["on_off", "continuous"])

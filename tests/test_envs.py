@@ -482,6 +482,15 @@ def test_user_spec_file_and_vehicle_randomization(tmp_path):
     ({"road": {"events": [{"type": "Bump", "height": 0.1}]}}, r"road.events\[0\].type must be one of"),
     ({"road": {"events": [{"type": "Pothole", "height": 0.1}]}}, r"road.events\[0\].height does not apply"),
     ({"road": {"events": [{"type": "CosineBump", "height": 0.1, "start": -1.0}]}}, r"road.events\[0\].start must be"),
+    ({"road": {"events": [{"type": "Step", "height": [-0.01, 0.02]}]}},
+     r"road.events\[0\].height must be non-zero and of one sign"),
+    ({"vehicle": {"stops": {"compression": 0.08, "rebound": 0.08}}}, r"vehicle.stops.ratio is required"),
+    ({"vehicle": {"stops": {"compression": 0.08, "rebound": 0.08, "ratio": 10.0, "k3": 1.0}}},
+     r"vehicle.stops.k3 is not a known key"),
+    ({"vehicle": {"stops": {"compression": 0.08, "rebound": 0.3, "ratio": 10.0}}},
+     r"vehicle.stops gives an invalid vehicle: BumpStops.rebound must be in \(0, 0.18"),
+    ({"vehicle": {"randomize": {"ks": 0.2}, "stops": {"compression": 0.08, "rebound": 0.08, "ratio": 1.1}}},
+     r"vehicle.stops.ratio must be a number in \[1.2, 10000\]"),
     ({"extra": 1}, r"extra is not a known key"),
     ({"reward": {"kind": "quadratic"}}, r"reward.kind must be one of \['ride', 'lq'\]"),
     ({"reward": {"lq": {"force": 1.0}}}, r"reward.lq applies to kind = 'lq'"),
@@ -569,8 +578,9 @@ def test_out_of_range_reset_options_and_commands_are_refused_on_every_id(env_id)
 def test_benchmark_scores_the_lqr_near_the_optimum_and_above_the_tuned_skyhook():
     """Asserts envs.benchmark.score on QuarterCarActiveLQ-v0 (class C, 20 m/s, three held-out 20 s roads): the passive
     car scores exactly 0; the LQR, optimal among linear state feedbacks, scores above the tuned skyhook (a linear
-    state feedback too) and reaches 85-105 % of the optimal improvement; every linear baseline's measured cost is
-    within 5 % of the twin's expected cost for its gain (one realization of 18 s per road)."""
+    state feedback too) and reaches 85-105 % of the optimal improvement; the clipped-optimal semi-active damper
+    scores between the passive car and the LQR it clips (Tseng & Hrovat 2015); every linear baseline's measured
+    cost is within 5 % of the twin's expected cost for its gain (one realization of 18 s per road)."""
     from vv_mujoco.envs.benchmark import score
 
     rows = {r.policy: r for r in score("vv_mujoco/QuarterCarActiveLQ-v0", seeds=3, episode_seconds=20.0,
@@ -578,15 +588,101 @@ def test_benchmark_scores_the_lqr_near_the_optimum_and_above_the_tuned_skyhook()
     assert rows["passive"].fraction == 0.0
     assert rows["lqr"].fraction > rows["skyhook"].fraction
     assert 0.85 <= rows["lqr"].fraction <= 1.05
+    assert 0.0 < rows["clipped_optimal"].fraction < rows["lqr"].fraction
     for name in ("passive", "skyhook", "hybrid", "groundhook", "lqr"):
         assert rows[name].cost == pytest.approx(rows[name].expected, rel=0.05), name
+
+
+def test_a_nonlinear_suite_is_the_book_stops_and_the_clipped_force_on_a_simulator_car_built_by_hand():
+    """Asserts the rough suite's quarter car is the passenger quarter car with bump stops 8 cm either way at slope
+    10 ks (Jazar & Marzbani 2024, eq. 3.3) and a force limit of 0.8 ms g: an LQR episode (class E, 20 m/s) equals,
+    bit for bit, Simulator.run of that car built here with vv.BumpStops, under the LQR held over each control
+    period and clipped at that limit; on that road the stops are struck and the force reaches its limit. The events
+    suite's road is the class B realization plus its events, the step a ramp to 3 cm over 0.2 m at 100 m."""
+    from vv_mujoco.envs.benchmark import SUITES
+    from vv_mujoco.envs.episodes import make_road
+
+    with gym.make("vv_mujoco/QuarterCarActiveLQ-v0") as probe:
+        config = probe.unwrapped.config
+    env = gym.make("vv_mujoco/QuarterCarActiveLQ-v0", overrides=SUITES["rough"].overrides(config))
+    policy = make_policy("lqr", env)
+    env.reset(seed=0, options={"road_class": "E", "speed": 20.0, "road_seed": 1_000_000})
+    for _ in range(env.unwrapped.max_episode_steps):
+        policy.step(env, None)
+    base = env.unwrapped
+    car = vv.presets.passenger_quarter_car()
+    limit = base.config.actuator.force_limit
+    assert limit == pytest.approx(0.8 * car.ms * 9.81, rel=1e-12)
+    built = vv.QuarterCar(car.ms, car.mu, car.ks, car.cs, car.kt, stops=vv.BumpStops(0.08, 0.08, 10 * car.ks))
+    held = ZeroOrderHold(policy.controller, base.frame_skip, clip=limit)
+    with warnings.catch_warnings():  # the wheel flies on this road: the comparison is bit for bit, not of accuracy
+        warnings.simplefilter("ignore", RuntimeWarning)
+        reference = vv.Simulator(built, base.road, base.speed, timestep=base.physics_dt).run(
+            base.max_episode_steps * base.dt, controller=held)
+    assert np.array_equal(base.trajectory().suspension_travel, reference.suspension_travel)
+    assert np.array_equal(base.trajectory().actuator_force, reference.actuator_force)
+    assert np.abs(reference.actuator_force).max() == pytest.approx(limit, rel=1e-12)
+    assert np.abs(reference.suspension_travel).max() > 0.08
+    events = load_spec("quarter_car_active_lq", overrides=SUITES["events"].overrides(config))
+    plain = load_spec("quarter_car_active_lq", overrides={"timing": {"episode_seconds": 15.0}})
+    x = np.linspace(95.0, 105.0, 201)
+    step = make_road(events, base.plant.layout, "B", 10.0, 7)(x) - make_road(plain, base.plant.layout, "B", 10.0, 7)(x)
+    assert np.allclose(step, 0.03 * np.clip((x - 100.0) / 0.2, 0.0, 1.0), atol=1e-12)
+
+
+@pytest.mark.slow
+def test_the_nonlinear_suites_strike_the_stops_and_lift_wheels_off_where_the_linear_one_does_not():
+    """Asserts on held-out roads (envs.benchmark.score, 2 roads each) for the passive quarter car: no stop strike
+    and no lift-off on the linear suite at class B and 10 m/s; stop strikes on the events suite at 10 m/s; lift-off
+    (ride_metrics' separation share > 1 %) and strikes on the rough suite at class E and 20 m/s. The clipped LQR
+    stays below the limit 0.8 ms g in r.m.s. and lowers the cost there, and no optimum is claimed (NaN)."""
+    from vv_mujoco.envs.benchmark import score
+
+    task = "vv_mujoco/QuarterCarActiveLQ-v0"
+
+    def rows(suite, classes, speed):
+        return {r.policy: r for r in score(task, suite=suite, seeds=2, classes=classes, speeds=[speed])}
+
+    linear, events, rough = rows("linear", ["B"], 10.0), rows("events", None, 10.0), rows("rough", ["E"], 20.0)
+    assert linear["passive"].strikes == 0 and linear["passive"].separation == 0
+    assert events["passive"].strikes > 0 and events["passive"].travel_use > 1.0
+    assert rough["passive"].separation > 0.01 and rough["passive"].strikes > 0
+    car = vv.presets.passenger_quarter_car()
+    assert 0 < rough["lqr"].force_rms < 0.8 * car.ms * 9.81 and rough["lqr"].improvement > 0
+    assert np.isnan([rough["lqr"].fraction, rough["lqr"].optimum, rough["lqr"].expected]).all()
+
+
+def test_semi_active_skyhook_policy_lowers_the_body_acceleration():
+    """Asserts make_policy("skyhook") on the semi-active environment (a continuous skyhook damper within the spec's
+    [c_min, c_max]) lowers the Wk-weighted body acceleration by more than 15 % against the passive damper on the
+    same 30 s class C road at 20 m/s, and raises the dynamic tire load (Karnopp's skyhook trade-off)."""
+    metrics = {}
+    for name in ("passive", "skyhook"):
+        env = gym.make("vv_mujoco/QuarterCarSemiActive-v0", overrides={
+            "road": {"classes": ["C"], "speed": 20.0, "events": []}, "timing": {"episode_seconds": 30.0}})
+        info, _ = run_episode(env, make_policy(name, env), seed=3)
+        metrics[name] = info["episode_metrics"]
+    assert metrics["skyhook"]["a_w"] < 0.85 * metrics["passive"]["a_w"]
+    assert metrics["skyhook"]["dynamic_tire_load"] > metrics["passive"]["dynamic_tire_load"]
+
+
+@pytest.mark.slow
+def test_the_linear_suite_warns_where_the_wheels_lift_off():
+    """Asserts envs.benchmark.score on the full car's linear suite at class C and 20 m/s (2 held-out roads) warns
+    that the passive car's wheels lift off there, so the fraction is against an optimum assuming a linear task; the
+    row's separation share is what ride_metrics measured (> 0)."""
+    from vv_mujoco.envs.benchmark import score
+
+    with pytest.warns(RuntimeWarning, match="wheels lift off"):
+        rows = score("vv_mujoco/FullCarActiveLQ-v0", seeds=2, classes=["C"], speeds=[20.0])
+    assert next(r for r in rows if r.policy == "passive").separation > 0.0
 
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(seeds=1), r"seeds must be an int >= 2"),
     (dict(episode_seconds=1.0), r"episode_seconds must exceed SKIP_SECONDS"),
     (dict(classes=["E"]), r"classes must be a non-empty subset of the suite's \['B', 'C'\]"),
-    (dict(suite="rough"), r"suite must be one of"),
+    (dict(suite="bumpy"), r"suite must be one of"),
 ])
 def test_benchmark_refuses_bad_settings(kwargs, match):
     """Asserts envs.benchmark.score names the setting it refuses and what is allowed."""
@@ -598,7 +694,9 @@ def test_benchmark_refuses_bad_settings(kwargs, match):
 
 @pytest.mark.parametrize("override, field", [({"actuator": {"lag": 0.02}}, "actuator.lag"),
                                              ({"limits": {"penalty": 10.0}}, "limits.penalty"),
-                                             ({"vehicle": {"randomize": {"ms": 0.1}}}, "vehicle.randomize")])
+                                             ({"vehicle": {"randomize": {"ms": 0.1}}}, "vehicle.randomize"),
+                                             ({"vehicle": {"stops": {"compression": 0.08, "rebound": 0.08,
+                                                                     "ratio": 10.0}}}, "vehicle.stops")])
 def test_lq_optimum_refuses_a_task_that_is_not_the_linear_one(override, field):
     """Asserts lq_optimum names the spec field that makes the task other than the linear one it is the optimum of,
     and accepts a registered id."""

@@ -27,10 +27,13 @@ from vv_mujoco.validate import validation_rows
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
-BENCHMARK = {"machine": "test", "seconds": 1.0, "seeds": 5, "episode_seconds": 10.0,
-             "rows": [{"env_id": "vv_mujoco/QuarterCarActiveLQ-v0", "road_class": "C", "speed": 20.0,
-                       "policy": "skyhook", "cost": 0.5, "cost_ci": 0.05, "fraction": 0.89, "fraction_ci": 0.26,
-                       "expected": 0.48, "optimum": 0.4, "passive": 0.7, "seeds": 5}]}
+BENCHMARK = {"machine": "test", "seconds": 1.0, "suite": "full", "seeds": 5,
+             "rows": [{"env_id": "vv_mujoco/QuarterCarActiveLQ-v0", "suite": "linear", "road_class": "C",
+                       "speed": 20.0, "policy": "skyhook", "cost": 0.5, "cost_ci": 0.05, "fraction": 0.89,
+                       "fraction_ci": 0.26, "improvement": 0.29, "improvement_ci": 0.08, "expected": 0.48,
+                       "optimum": 0.4, "passive": 0.7, "seeds": 5, "episode_seconds": 10.0, "a_w": 0.5,
+                       "accel_rms": 0.6, "vdv": 1.1, "mtvv": 0.7, "travel_rms": 0.01, "travel_use": 0.4,
+                       "tire_load": 0.2, "separation": 0.0, "strikes": 0.0, "force_rms": 300.0, "power": 20.0}]}
 
 
 class _Tables(HTMLParser):
@@ -178,10 +181,12 @@ def test_the_separation_limit_is_the_closed_form(quick_report):
 
 @pytest.mark.slow
 def test_the_benchmark_rows_are_reported_without_a_bar(quick_report):
-    """Asserts the benchmark file's row is on the page, reported (no bar), with its fraction of the optimum."""
+    """Asserts the benchmark file's row is on the page, reported (no bar), with its suite, its fraction of the
+    optimum and its cost reduction against the passive car."""
     _, _, tables = quick_report
     (kind, cells), = tables["benchmark"]
-    assert kind == "reported" and cells[0] == "skyhook" and float(cells[-3]) == pytest.approx(0.89)
+    assert kind == "reported" and cells[0] == "skyhook" and cells[2] == "linear"
+    assert float(cells[8]) == pytest.approx(0.89) and float(cells[-3]) == pytest.approx(0.29)
 
 
 def test_a_row_above_its_bar_is_drawn_as_a_miss():

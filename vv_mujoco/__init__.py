@@ -12,8 +12,9 @@ Use it as ``import vv_mujoco as vv``:
   :class:`SemiActiveDamper`, :class:`MRDamper`);
 * roads in :mod:`vv_mujoco.roads` (:class:`RoadPSD`, :class:`Profile`, events);
 * ride metrics (ISO 2631-1 weightings, a_w, VDV, ...) in :mod:`vv_mujoco.metrics` and controllers (passive,
-  skyhook, groundhook, hybrid, LQR) in :mod:`vv_mujoco.control`; the random-road response of a linear system,
-  shared by :meth:`LinearModel.rms` and the LQR's expected cost, in :mod:`vv_mujoco.response`;
+  skyhook, groundhook, hybrid, clipped-optimal semi-active, LQR, preview LQR) and the performance envelope in
+  :mod:`vv_mujoco.control`; the random-road response of a linear system, shared by :meth:`LinearModel.rms` and
+  the LQR's expected cost, in :mod:`vv_mujoco.response`;
 * the MuJoCo side: :func:`build_model` and :class:`Simulator` (runs, batched rollouts, MuJoCo's own eigenvalues),
   and tire-road separation maps in :mod:`vv_mujoco.separation`;
 * parameter studies (grids and Monte Carlo over roads, speeds and controllers; threads or Ray; resumable Parquet

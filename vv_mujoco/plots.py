@@ -12,6 +12,8 @@ beyond what they plot. This is the only module that imports matplotlib, and only
   (random-road RMS against the twin) and :func:`plot_road_psd` (a generated road's PSD against ISO 8608).
 * :func:`plot_damping_study`: a damping sweep's comfort and road holding over road class and speed
   (:mod:`vv_mujoco.sweep`, ``scripts/damping_study.py``).
+* :func:`plot_envelope`: the performance envelope (:func:`vv_mujoco.control.performance_envelope`) with measured
+  controllers placed on it (``vv-mujoco benchmark``).
 * the design tools' figures (``vv-mujoco design ... --plot``): :func:`plot_design_chart` (RMS or peak acceleration
   against travel, lines of constant spring and damping, the optimal design curve), :func:`plot_invariant_frf` (a
   quarter car's FRF for a family of dampings, crossing at the invariant frequencies), :func:`plot_absorber_frf` (the
@@ -34,9 +36,9 @@ from .design.rms import DesignChart, DesignCurve
 from .elements import hysteresis_loop, loop_energy
 
 __all__ = ["plot_hysteresis", "plot_separation_map", "plot_model_check", "plot_eigenvalues", "plot_frf_check",
-           "plot_bump_check", "plot_rms_check", "plot_road_psd", "plot_damping_study", "plot_design_chart",
-           "plot_invariant_frf", "plot_absorber_frf", "plot_flat_ride", "plot_pitch_responses", "plot_flat_ride_study",
-           "require_pyplot", "save"]
+           "plot_bump_check", "plot_rms_check", "plot_road_psd", "plot_damping_study", "plot_envelope",
+           "plot_design_chart", "plot_invariant_frf", "plot_absorber_frf", "plot_flat_ride", "plot_pitch_responses",
+           "plot_flat_ride_study", "require_pyplot", "save"]
 
 
 def _pyplot():
@@ -415,6 +417,45 @@ def plot_damping_study(means, twin=None):
         ax.grid(alpha=0.3, which="both")
     comfort.legend(fontsize=7, ncol=3)
     return comfort
+
+
+def plot_envelope(curves: dict, points=(), *, title: str = "", ax=None):
+    """Comfort against road holding: the envelope's curves and measured controllers (Tseng & Hrovat 2015).
+
+    Parameters
+    ----------
+    curves : dict
+        ``name -> Curve`` of :func:`vv_mujoco.control.performance_envelope` (``passive`` is drawn with its damping
+        ``cs`` marked, the LQ curves at the passive car's travel).
+    points : sequence of (str, float, float, float)
+        Measured controllers: label, r.m.s. body acceleration [m/s^2], dynamic tire load over static [-] and r.m.s.
+        travel over the passive car's [-], printed beside each point.
+    title : str
+        Axes title.
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax = _axes(ax, (8, 6))
+    styles = {"passive": ("k-", "passive, cs swept"), "lq": ("C0-", "active LQ, at the passive travel"),
+              "preview_lq": ("C2-", "preview LQ, at the passive travel")}
+    for name, curve in curves.items():
+        style, label = styles.get(name, ("C3-", name))
+        ax.plot(curve.tire_load, curve.accel_rms, style, marker=".", label=label)
+    if "passive" in curves:
+        passive = curves["passive"]
+        for cs, x, y in zip(passive.parameter[::3], passive.tire_load[::3], passive.accel_rms[::3]):
+            ax.annotate(f"{cs:.0f}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    for i, (label, accel, tire, travel) in enumerate(points):
+        ax.plot(tire, accel, "osD^vPX*"[i % 8], ms=8, color=f"C{(i + 3) % 10}", mec="k", mew=0.5, alpha=0.85,
+                label=f"{label} (travel x{travel:.2f})")
+    ax.set(xlabel="dynamic tire load r.m.s. / static [-]", ylabel="body acceleration r.m.s. [m/s$^2$]",
+           title=title or "performance envelope")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return ax
 
 
 def _label(family, which):

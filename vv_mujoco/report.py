@@ -24,6 +24,7 @@ import base64
 import dataclasses
 import html
 import json
+import math
 import os
 import time
 import warnings
@@ -104,8 +105,8 @@ def _progress_line(name: str, value: float, bar: float | None, start: float) -> 
 
 
 def read_benchmark(path) -> dict:
-    """The ``benchmark.json`` that ``vv-mujoco benchmark --out DIR`` writes: ``machine``, ``seconds``, ``seeds``,
-    ``episode_seconds`` and ``rows`` (each a :class:`vv_mujoco.envs.benchmark.Score` as a dict); a
+    """The ``benchmark.json`` that ``vv-mujoco benchmark --out DIR`` writes: ``machine``, ``seconds``, ``suite``,
+    ``seeds`` and ``rows`` (each a :class:`vv_mujoco.envs.benchmark.Score` as a dict); a
     ParameterError when the file is missing or is not that JSON."""
     path = Path(path)
     if not path.is_file():
@@ -402,14 +403,23 @@ def _road_html(rows, out_dir: Path) -> str:
 
 def _benchmark_html(scores: dict) -> str:
     """The suspension benchmark's rows (no bars: reported)."""
-    rows = [row_html(r["policy"], r["fraction"], None, r["env_id"], r["road_class"], r["speed"], r["cost"],
-                     r["cost_ci"], r["expected"], r["fraction_ci"]) for r in scores["rows"]]
-    return (f"<p>From vv-mujoco benchmark: {scores.get('seeds', '?')} held-out roads of "
-            f"{scores.get('episode_seconds', '?')} s per condition. Mean cost per step [m^2/s^4] and the fraction of "
-            "the optimal improvement [-] with their 95 % confidence half-widths; the twin's expected cost of the "
-            "linear controllers. Reported without bars.</p>"
-            + _table("benchmark", ["policy", "task", "class", "speed [m/s]", "cost", "cost +-95%", "twin's cost",
-                                   "fraction +-95%", "fraction"], rows))
+    keys = ("env_id", "suite", "road_class", "speed", "cost", "cost_ci", "expected", "fraction", "fraction_ci",
+            "improvement_ci", "separation", "strikes")
+    rows = [row_html(r["policy"], _number(r["improvement"]), None, *(_number(r[k]) for k in keys))
+            for r in scores["rows"]]
+    return (f"<p>From vv-mujoco benchmark: {scores.get('seeds', '?')} held-out roads per condition. Mean cost per "
+            "step [m^2/s^4], the fraction of the optimal improvement [-] (linear suite only) and the cost reduction "
+            "against the passive car, 1 - J / J_passive [-], with their 95 % confidence half-widths; the twin's "
+            "expected cost of the linear controllers; the largest corner's lift-off share and the bump-stop "
+            "strikes. Reported without bars.</p>"
+            + _table("benchmark", ["policy", "task", "suite", "class", "speed [m/s]", "cost", "cost +-95%",
+                                   "twin's cost", "fraction", "fraction +-95%", "improvement +-95%", "lift-off",
+                                   "strikes", "improvement"], rows))
+
+
+def _number(value):
+    """A benchmark.json value, its null (no optimum, no twin) as NaN."""
+    return math.nan if value is None else value
 
 
 _STYLE = """

@@ -10,9 +10,10 @@ from __future__ import annotations
 from dataclasses import fields, replace
 
 from ._checks import ParameterError
+from .elements import BumpStops
 from .params import Corner
 
-__all__ = ["CORNER_FIELDS", "with_values"]
+__all__ = ["CORNER_FIELDS", "with_values", "with_stops"]
 
 CORNER_FIELDS = ("mu", "ks", "cs", "kt", "ct", "ks3")
 """The scalar fields of a :class:`Corner` [kg, N/m, N s/m, N/m, N s/m, N/m^3], which :func:`with_values` sets on every
@@ -60,3 +61,35 @@ def with_values(vehicle, values: dict, *, scale: bool = False):
         if changed:
             top[name] = replace(getattr(vehicle, name), **changed)
     return replace(vehicle, **top)
+
+
+def with_stops(vehicle, compression: float, rebound: float, ratio: float):
+    """``vehicle`` with the same bump stops at every corner (Jazar & Marzbani 2024, §3.3.2, eq. 3.3), validated as a
+    new vehicle.
+
+    Parameters
+    ----------
+    vehicle : QuarterCar, BicycleCar, HalfCar or FullCar
+        The base parameter object (its stops, if any, are replaced).
+    compression, rebound : float
+        Travel from static equilibrium to the compression and the rebound stop [m] (:class:`BumpStops`).
+    ratio : float
+        Slope beyond either limit over the corner's suspension stiffness, ``k_r / k_s`` [-], >= 1 (the book's
+        stoppers are 5-20 times ``k_s``).
+
+    Raises
+    ------
+    ParameterError
+        For a vehicle without corners, or stops the vehicle refuses (a rebound limit beyond the static spring
+        compression, a slope out of range), naming the field, its range and unit.
+    """
+    def stops(ks: float) -> BumpStops:
+        return BumpStops(compression, rebound, ratio * ks)
+
+    if any(f.name == "stops" for f in fields(vehicle)):  # the quarter car is its own corner
+        return replace(vehicle, stops=stops(vehicle.ks))
+    corners = [f.name for f in fields(vehicle) if isinstance(getattr(vehicle, f.name), Corner)]
+    if not corners:
+        raise ParameterError(f"{type(vehicle).__name__} has no suspension corners to put bump stops on")
+    return replace(vehicle, **{name: replace(getattr(vehicle, name), stops=stops(getattr(vehicle, name).ks))
+                               for name in corners})

@@ -1,4 +1,5 @@
-"""Hook controllers: passive, skyhook, groundhook and hybrid, each ideal active or semi-active.
+"""Hook controllers: passive, skyhook, groundhook and hybrid, each ideal active or semi-active; and the
+clipped-optimal semi-active damper that follows any active controller's force where a damper can.
 
 Every controller is a callable ``controller(t, state) -> numpy.ndarray`` that returns the active suspension force
 ``u`` [N] per corner (+ extends the suspension: it pushes the body up and the wheel down, see
@@ -21,7 +22,8 @@ Conventions (per corner, SI):
   ``u = -(c - cs) v_r``, which makes the total exactly ``-c v_r``. :meth:`Hybrid.damping` returns ``c``.
 
 References: Karnopp, Crosby & Harwood (1974), ASME J. Eng. Ind. 96(2):619-626 (skyhook); Valasek et al. (1997),
-VSD 27:289-303 (groundhook); Goncalves & Ahmadian (2003), Shock Vib. 10:59-69 (hybrid); Jazar & Marzbani (2024),
+VSD 27:289-303 (groundhook); Goncalves & Ahmadian (2003), Shock Vib. 10:59-69 (hybrid); Tseng & Hrovat (2015),
+VSD 53(7):1034-1062 (clipped-optimal semi-active control against the active optimum); Jazar & Marzbani (2024),
 eqs. 3.4-3.6 (groundhook) and section 3.3.3 (semi-active suspension control).
 """
 
@@ -32,7 +34,7 @@ import numpy as np
 from .._checks import ParameterError, array, in_range, one_of
 from ..linear import LinearModel
 
-__all__ = ["MODES", "Groundhook", "Hybrid", "Passive", "Skyhook"]
+__all__ = ["MODES", "ClippedOptimal", "Groundhook", "Hybrid", "Passive", "Skyhook"]
 
 MODES = ("active", "on_off", "continuous")
 """Modes of the hook controllers: ideal active force, semi-active on-off damper, semi-active continuous damper."""
@@ -41,6 +43,17 @@ def _per_corner(name: str, arr: np.ndarray, nc: int) -> np.ndarray:
     if arr.ndim == 1 and arr.size != nc:
         raise ParameterError(f"{name} must be a scalar or have one value per corner ({nc}), got {arr.size} values")
     return np.broadcast_to(arr, (nc,)).copy()
+
+
+def _damper_range(c_min, c_max, nc: int) -> tuple[np.ndarray, np.ndarray]:
+    """A semi-active damper's range ``0 <= c_min <= c_max`` [N s/m], one value per corner each."""
+    low = _per_corner("c_min", array("c_min", c_min, "N s/m", ndims=(0, 1), low=0.0), nc)
+    high = _per_corner("c_max", array("c_max", c_max, "N s/m", ndims=(0, 1), low=0.0), nc)
+    bad = np.flatnonzero(low > high)
+    if bad.size:
+        j = bad[0]
+        raise ParameterError(f"c_max must be >= c_min = {low[j]:g} N s/m, got {high[j]:g} (corner {j})")
+    return low, high
 
 
 class _Kinematics:
@@ -169,13 +182,7 @@ class Hybrid:
                                      "damper cs per corner that the variable damper replaces)")
             if c_min is None or c_max is None:
                 raise ParameterError(f"c_min and c_max [N s/m] must be given for the semi-active mode {self.mode!r}")
-            self.c_min = _per_corner("c_min", array("c_min", c_min, "N s/m", ndims=(0, 1), low=0.0), nc)
-            self.c_max = _per_corner("c_max", array("c_max", c_max, "N s/m", ndims=(0, 1), low=0.0), nc)
-            bad = np.flatnonzero(self.c_min > self.c_max)
-            if bad.size:
-                j = bad[0]
-                raise ParameterError(f"c_max must be >= c_min = {self.c_min[j]:g} N s/m, got {self.c_max[j]:g} "
-                                     f"(corner {j})")
+            self.c_min, self.c_max = _damper_range(c_min, c_max, nc)
             self.cs = self._kin.cs.copy()
         if nc is not None:
             self._bind(nc)
@@ -307,3 +314,64 @@ class Groundhook(Hybrid):
 
     def __repr__(self) -> str:
         return f"Groundhook(c_gnd={self.gain}, mode={self.mode!r})"
+
+
+class ClippedOptimal:
+    """Clipped-optimal semi-active control: a variable damper that gives an active controller's force wherever a
+    damper can, and the damper force nearest to it elsewhere (Tseng & Hrovat 2015, VSD 53(7):1034-1062, who place it
+    between the passive car and the active optimum it clips).
+
+    Parameters
+    ----------
+    controller : callable
+        The active target ``controller(t, state) -> u*`` [N] per corner, added to the passive car (e.g.
+        :class:`~vv_mujoco.control.LQR`).
+    vehicle : parameter object
+        The car (the passive damper ``cs`` per corner that the variable damper replaces, and the kinematics of the
+        travel rate, as for :class:`Hybrid`).
+    c_min, c_max : float or array_like
+        Damping range [N s/m], ``0 <= c_min <= c_max``, scalar or one per corner.
+
+    Notes
+    -----
+    The target asks for the suspension force ``f* = u* - c_s v_r`` on the body (its force on top of the passive
+    damper's ``-c_s v_r``). A damper of coefficient ``c`` gives ``-c v_r``, and the controller commands
+
+    .. math::  c = \\operatorname{clip}(-f^* / v_r,\\; c_{min},\\; c_{max}) \\quad (c_{min} \\text{ where } v_r = 0),
+
+    which is ``f*`` exactly where ``f*`` is dissipative (``f* v_r <= 0``) and inside the range, and otherwise the
+    damper force of the range closest to ``f*``. It returns the active force ``u = -(c - c_s) v_r``, so the total is
+    ``-c v_r``; :meth:`damping` returns ``c``.
+    """
+
+    semi_active = True
+
+    def __init__(self, controller, vehicle, c_min, c_max):
+        if not callable(controller):
+            raise ParameterError(f"controller must be callable controller(t, state) -> forces [N], got "
+                                 f"{type(controller).__name__}")
+        self.controller = controller
+        self._kin = _Kinematics(vehicle)
+        self.c_min, self.c_max = _damper_range(c_min, c_max, self._kin.nc)
+        self.cs = self._kin.cs.copy()
+
+    def _command(self, t: float, state) -> tuple[np.ndarray, np.ndarray]:
+        """``(c, v_r)`` per corner."""
+        nc = self._kin.nc
+        vr = np.array(_state_velocities(self._kin, state)[2 * nc:])
+        target = np.asarray(self.controller(t, state), dtype=float) - self.cs * vr
+        moving = vr != 0.0
+        wanted = np.divide(-target, vr, out=np.zeros(nc), where=moving)
+        return np.clip(np.where(moving, wanted, self.c_min), self.c_min, self.c_max), vr
+
+    def damping(self, t: float, state) -> np.ndarray:
+        """Commanded damping ``c`` [N s/m] per corner, in ``[c_min, c_max]``."""
+        return self._command(t, state)[0]
+
+    def __call__(self, t: float, state) -> np.ndarray:
+        """Active force [N] per corner, ``-(c - cs) v_r``."""
+        c, vr = self._command(t, state)
+        return (self.cs - c) * vr
+
+    def __repr__(self) -> str:
+        return f"ClippedOptimal({self.controller!r}, c_min={self.c_min}, c_max={self.c_max})"

@@ -65,7 +65,7 @@ def tuned_hook(vehicle, alpha: float, road, speed: float, *, weights=None, track
     Hybrid(alpha, 1.0, vehicle=vehicle).velocity_gain()  # the blend, and a car with wheels
     lo, hi = interval("gain_bounds", _pair(gain_bounds), "N s/m")
     lqr = LQR(vehicle, weights)
-    lqr.expected_cost(road, speed, passive=True, tracks=tracks)  # the road, speed and tracks
+    unstable = 1e6 * lqr.expected_cost(road, speed, passive=True, tracks=tracks)  # checks road, speed and tracks
     rest = np.zeros((lqr.nc, lqr.nq))
 
     def feedback(log_gain: float) -> np.ndarray:
@@ -74,12 +74,13 @@ def tuned_hook(vehicle, alpha: float, road, speed: float, *, weights=None, track
     def cost(log_gain: float) -> float:
         K = feedback(log_gain)
         if np.linalg.eigvals(lqr.A - lqr.B @ K).real.max() >= 0.0:
-            return math.inf  # a gain that destabilizes a mode (a strong groundhook lifts the body)
+            return unstable  # a gain that destabilizes a mode (a strong groundhook lifts the body): finite, so
+            # that the bounded search's parabolic steps stay defined
         return lqr.expected_cost(road, speed, gain=K, tracks=tracks)
 
     span = (math.log(lo), math.log(hi))
     best = minimize_scalar(cost, bounds=span, method="bounded", options={"xatol": 1e-4})
-    if not math.isfinite(best.fun):
+    if best.fun >= unstable:
         raise ParameterError(f"no hook gain in gain_bounds = [{lo:g}, {hi:g}] N s/m found with a stable closed loop "
                              f"for alpha = {alpha:g}")
     if min(best.x - span[0], span[1] - best.x) < 1e-3:

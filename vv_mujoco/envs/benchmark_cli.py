@@ -1,10 +1,13 @@
 """``vv-mujoco benchmark``: the active-suspension benchmark (:mod:`vv_mujoco.envs.benchmark`) in one command.
 
-``--suite quick`` scores the baselines on every full-state ``lq`` task at ISO 8608 class C and 20 m/s on 3 held-out
-roads (what CI runs); ``--suite full`` on the whole ``linear`` suite (classes B and C at 10, 20 and 30 m/s) on 5. Each
-row prints as it is computed; ``--out DIR`` receives ``benchmark.json`` (what ``vv-mujoco report --benchmark`` reads),
-``benchmark.csv`` (one row per task, condition and policy) and ``benchmark.md`` (the fraction of the optimal
-improvement, one line per task and condition, one column per policy).
+``--suite quick`` scores the baselines on every full-state ``lq`` task on one condition of each suite (``linear`` at
+ISO 8608 class C and 20 m/s, ``events`` at 10 m/s, ``rough`` at class E and 20 m/s) on 3 held-out roads (what CI
+runs); ``--suite full`` on every condition of every suite on 5. Each row prints as it is computed; ``--out DIR``
+receives ``benchmark.json`` (what ``vv-mujoco report --benchmark`` reads), ``benchmark.csv`` (one row per task,
+suite, condition and policy, with every metric) and ``benchmark.md`` (the fraction of the optimal improvement on the
+linear suite, and the cost reduction against the passive car on the nonlinear ones: one line per task and condition,
+one column per policy), and for each one-corner task ``envelope_<task>.png``, its controllers on the performance
+envelope (:func:`write_envelope`; needs matplotlib).
 """
 
 from __future__ import annotations
@@ -20,14 +23,20 @@ from pathlib import Path
 
 from .._checks import ParameterError, integer, writable_path
 
-__all__ = ["RUNS", "add_benchmark_command", "benchmark_command", "write_scores"]
+__all__ = ["RUNS", "ENVELOPE_CONDITION", "add_benchmark_command", "benchmark_command", "write_scores",
+           "write_envelope"]
 
-RUNS = {"quick": {"classes": ("C",), "speeds": (20.0,), "seeds": 3},
-        "full": {"classes": None, "speeds": None, "seeds": 5}}
-"""The ``--suite`` choices: road classes and speeds [m/s] of the ``linear`` suite (None: all of them) and held-out
-roads per condition."""
+RUNS = {"quick": {"suites": (("linear", ("C",), (20.0,)), ("events", None, (10.0,)), ("rough", ("E",), (20.0,))),
+                   "seeds": 3},
+        "full": {"suites": (("linear", None, None), ("events", None, None), ("rough", None, None)), "seeds": 5}}
+"""The ``--suite`` choices: (suite, road classes, speeds [m/s]) of :data:`~vv_mujoco.envs.benchmark.SUITES` (None:
+all of the suite's) and held-out roads per condition."""
 
 _FILES = ("benchmark.json", "benchmark.csv", "benchmark.md")
+
+ENVELOPE_CONDITION = ("linear", "C", 20.0)
+"""The condition (suite, road class, speed [m/s]) whose controllers ``envelope_<task>.png`` places on the
+performance envelope of a one-corner task (:func:`vv_mujoco.control.performance_envelope`)."""
 
 
 def lq_ids() -> list:
@@ -47,12 +56,14 @@ def add_benchmark_command(subparsers) -> argparse.ArgumentParser:
     bench = subparsers.add_parser("benchmark", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
                                   help="score controllers on the lq tasks against their analytic optimum")
     bench.add_argument("--suite", choices=list(RUNS), default="quick",
-                       help="quick: class C at 20 m/s, 3 roads; full: classes B, C at 10, 20, 30 m/s, 5 roads")
+                       help="quick: one condition of each suite (linear, events, rough), 3 roads; full: every "
+                            "condition, 5 roads")
     bench.add_argument("--out", default="results/benchmark", help="folder of benchmark.json, .csv and .md")
     bench.add_argument("--ids", nargs="+", default=None,
                        help="lq task ids (default: every full-state one, vv_mujoco/...ActiveLQ*-v0)")
     bench.add_argument("--seeds", type=int, default=None, help="held-out roads per condition (default: the suite's)")
-    bench.add_argument("--episode-seconds", type=float, default=10.0, help="episode length [s]")
+    bench.add_argument("--episode-seconds", type=float, default=None,
+                       help="episode length [s] (default: each suite's, 10 s; events 15 s)")
     bench.add_argument("--policy", action="append", default=[], metavar="NAME=PATH.zip",
                        help="also score a saved SB3 model (trained on the task; pass its --ids)")
     bench.set_defaults(func=benchmark_command)
@@ -78,37 +89,82 @@ def benchmark_command(args) -> int:
     out = Path(args.out)
     for name in _FILES:
         writable_path("--out", out / name)
+    try:
+        from .. import plots
+
+        plots.require_pyplot()
+        figures = True
+    except ImportError as error:
+        print(f"no envelope figures: {error}")
+        figures = False
     rows, start = [], time.perf_counter()
     try:
         for env_id in ids:
             env = gym.make(env_id)
             extra = {name: as_policy(path, env) for name, path in policies}
-            print(f"{env_id}\n  {'class':5s} {'speed':>5s} {'policy':12s} {'cost':>9s} {'+-95%':>8s} {'twin':>9s} "
-                  f"{'fraction':>8s} {'+-95%':>6s}", flush=True)
-            rows += score(env_id, extra, seeds=seeds, episode_seconds=args.episode_seconds, classes=run["classes"],
-                          speeds=run["speeds"], progress=_print_row)
+            print(f"{env_id}\n  {'suite':7s} {'class':5s} {'speed':>5s} {'policy':15s} {'cost':>9s} {'+-95%':>8s} "
+                  f"{'twin':>9s} {'fraction':>8s} {'+-95%':>6s} {'improved':>8s} {'lift-off':>8s} {'strikes':>7s}",
+                  flush=True)
+            mine = []
+            for suite, classes, speeds in run["suites"]:
+                mine += score(env_id, extra, suite=suite, seeds=seeds, episode_seconds=args.episode_seconds,
+                              classes=classes, speeds=speeds, progress=_print_row)
+            rows += mine
+            if figures:
+                write_envelope(out, env, mine)
+            env.close()
     except gym.error.Error as error:
         raise ParameterError(str(error)) from None
     wall = time.perf_counter() - start
     write_scores(out, rows, {"machine": platform.processor() or platform.machine(), "seconds": wall,
-                             "suite": args.suite, "seeds": seeds, "episode_seconds": args.episode_seconds})
+                             "suite": args.suite, "seeds": seeds})
     print(f"{len(rows)} rows in {wall:.0f} s -> {out}/{{{','.join(_FILES)}}}")
     return 0
 
 
+def write_envelope(out, env, rows):
+    """Write ``out/envelope_<task>.png``: the performance envelope of a one-corner task at
+    :data:`ENVELOPE_CONDITION` (its band, weights and preview) with the task's ``rows`` of that condition placed on
+    it; return its path, or None for a task with more corners or without that condition."""
+    from .. import plots
+    from ..control import performance_envelope
+    from .optimum import task_road
+
+    base = env.unwrapped
+    suite, road_class, speed = ENVELOPE_CONDITION
+    mine = [r for r in rows if (r.suite, r.road_class, r.speed) == ENVELOPE_CONDITION]
+    if base.nc != 1 or not mine:
+        return None
+    config = base.config
+    psd, _ = task_road(config, road_class)
+    curves = performance_envelope(config.vehicle.make(), psd, speed, weights=config.reward.lq,
+                                  preview=config.observation.preview_distance or None)
+    travel = next(r.travel_rms for r in mine if r.policy == "passive")
+    points = [(r.policy, r.accel_rms, r.tire_load, r.travel_rms / travel) for r in mine]
+    ax = plots.plot_envelope(curves, points, title=f"{config.id}: {suite} suite, class {road_class}, {speed:g} m/s")
+    path = Path(out) / f"envelope_{config.id.rpartition('/')[2]}.png"
+    Path(out).mkdir(parents=True, exist_ok=True)
+    plots.save(ax, path)
+    return path
+
+
 def _print_row(row) -> None:
-    twin = "" if math.isnan(row.expected) else f"{row.expected:9.4f}"
-    print(f"  {row.road_class:5s} {row.speed:5.0f} {row.policy:12s} {row.cost:9.4f} {row.cost_ci:8.4f} {twin:>9s} "
-          f"{row.fraction:8.3f} {row.fraction_ci:6.3f}", flush=True)
+    def cell(value, spec):
+        return "" if math.isnan(value) else format(value, spec)
+
+    print(f"  {row.suite:7s} {row.road_class:5s} {row.speed:5.0f} {row.policy:15s} {row.cost:9.4f} {row.cost_ci:8.4f} "
+          f"{cell(row.expected, '9.4f'):>9s} {cell(row.fraction, '8.3f'):>8s} {cell(row.fraction_ci, '6.3f'):>6s} "
+          f"{row.improvement:8.3f} {row.separation:8.4f} {row.strikes:7.1f}", flush=True)
 
 
 def write_scores(out, rows, meta: dict) -> None:
     """Write ``rows`` (:class:`~vv_mujoco.envs.benchmark.Score`) to ``out``: ``benchmark.json`` (``meta`` and the
-    rows), ``benchmark.csv`` (the rows) and ``benchmark.md`` (fraction +- 95 % half-width per task, condition and
-    policy)."""
+    rows, NaN as null), ``benchmark.csv`` (the rows) and ``benchmark.md`` (fraction +- 95 % half-width per task,
+    condition and policy, and the cost reduction on the nonlinear suites)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    records = [dataclasses.asdict(r) for r in rows]
+    records = [{k: None if isinstance(v, float) and math.isnan(v) else v for k, v in dataclasses.asdict(r).items()}
+               for r in rows]  # NaN (no optimum, no twin) as JSON null and an empty CSV cell
     (out / "benchmark.json").write_text(json.dumps({**meta, "rows": records}, indent=1))
     with open(out / "benchmark.csv", "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=[f.name for f in dataclasses.fields(rows[0])])
@@ -118,15 +174,35 @@ def write_scores(out, rows, meta: dict) -> None:
 
 
 def _markdown(rows) -> str:
-    """The fraction of the optimal improvement, one line per (task, class, speed), one column per policy."""
+    """Two tables, one line per (task, suite, class, speed) and one column per policy: the fraction of the optimal
+    improvement on the linear suite, and the cost reduction against the passive car ``1 - J / J_passive`` on the
+    nonlinear ones; each with the passive car's lift-off share."""
+    linear = [r for r in rows if r.suite == "linear"]
+    other = [r for r in rows if r.suite != "linear"]
+    parts = []
+    if linear:
+        parts.append("Fraction of the optimal improvement, (J_passive - J) / (J_passive - J_optimum), +- 95 %:\n\n"
+                     + _table(linear, "fraction"))
+    if other:
+        parts.append("Cost reduction against the passive car, 1 - J / J_passive (no optimum known), +- 95 %:\n\n"
+                     + _table(other, "improvement"))
+    return "\n".join(parts)
+
+
+def _table(rows, key: str) -> str:
+    """A Markdown table of ``key`` and its half-width (``<key>_ci``) per (task, suite, class, speed) and policy."""
     policies = list(dict.fromkeys(r.policy for r in rows))
-    cells = {}
+    cells, lift = {}, {}
     for r in rows:
-        ci = "" if math.isnan(r.fraction_ci) else f" +- {r.fraction_ci:.2f}"
-        cells.setdefault((r.env_id, r.road_class, r.speed), {})[r.policy] = f"{r.fraction:.2f}{ci}"
-    lines = ["| task | class | speed [m/s] | " + " | ".join(policies) + " |",
-             "|---|---|---|" + "---|" * len(policies)]
-    for (env_id, road_class, speed), by_policy in cells.items():
-        lines.append(f"| `{env_id}` | {road_class} | {speed:g} | "
+        value, ci = getattr(r, key), getattr(r, f"{key}_ci")
+        condition = (r.env_id, r.suite, r.road_class, r.speed)
+        cells.setdefault(condition, {})[r.policy] = f"{value:.2f}" + ("" if math.isnan(ci) else f" +- {ci:.2f}")
+        if r.policy == "passive":
+            lift[condition] = f"{r.separation:.3f}"
+    lines = ["| task | suite | class | speed [m/s] | passive lift-off | " + " | ".join(policies) + " |",
+             "|---|---|---|---|---|" + "---|" * len(policies)]
+    for (env_id, suite, road_class, speed), by_policy in cells.items():
+        lines.append(f"| `{env_id}` | {suite} | {road_class} | {speed:g} | "
+                     f"{lift.get((env_id, suite, road_class, speed), '')} | "
                      + " | ".join(by_policy.get(p, "") for p in policies) + " |")
     return "\n".join(lines) + "\n"

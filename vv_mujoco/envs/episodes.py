@@ -107,8 +107,16 @@ def make_road(config, layout, road_class: str, speed: float, road_seed: int) -> 
         present = rng.uniform() < ev.probability
         amplitude, length, start = draw(ev.amplitude), draw(ev.length), draw(ev.start)
         if present:
-            events.append(getattr(roads, ev.type)(amplitude, length, start))
+            events.append(_road_event(ev.type, amplitude, length, start))
     return roads.compose(profile, *events) if events else profile
+
+
+def _road_event(kind: str, amplitude: float, length: float, start: float):
+    """The road event ``kind`` (a class of :mod:`vv_mujoco.roads`) of height or depth ``amplitude``, length (a
+    Step's ramp) ``length`` and leading edge ``start`` [m]."""
+    if kind == "Step":
+        return roads.Step(amplitude, start, ramp_length=length)
+    return getattr(roads, kind)(amplitude, length, start)
 
 
 def randomized_vehicle(base, factors: dict):

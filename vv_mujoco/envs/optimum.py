@@ -26,8 +26,8 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
     ----------
     spec : str, dict, EnvConfig or gymnasium.Env
         A spec with ``reward.kind = "lq"``: a registered id, anything :func:`~vv_mujoco.envs.load_spec` takes, or
-        an environment. It must be the linear task: no road events, actuator lag, vehicle randomization or penalty
-        (a force limit the policy reaches makes it nonlinear too; the shipped lq specs set 10 kN).
+        an environment. It must be the linear task: no road events, actuator lag, vehicle randomization, bump stops
+        or penalty (a force limit the policy reaches makes it nonlinear too; the shipped lq specs set 10 kN).
     road_class : str
         ISO 8608 class letter ``A``-``H``.
     speed : float
@@ -46,7 +46,8 @@ def lq_optimum(spec, road_class: str, speed: float, *, passive: bool = False) ->
     if config.reward.kind != "lq":
         raise ParameterError(f"{config.source}: reward.kind must be 'lq' for lq_optimum, got {config.reward.kind!r}")
     for field, nonlinear in (("road.events", config.road.events), ("actuator.lag", config.actuator.lag),
-                             ("vehicle.randomize", config.vehicle.randomize), ("limits.penalty", config.limits.penalty)):
+                             ("vehicle.randomize", config.vehicle.randomize), ("vehicle.stops", config.vehicle.stops),
+                             ("limits.penalty", config.limits.penalty)):
         if nonlinear:
             raise ParameterError(f"{config.source}: lq_optimum is the optimum of the linear task; {field} = "
                                  f"{nonlinear!r} makes it another (use none, 0 or an empty table)")

@@ -19,10 +19,14 @@ import numpy as np
 from .._checks import ParameterError
 
 __all__ = ["ZeroOrderHold", "ControllerPolicy", "SB3Policy", "make_policy", "as_policy", "run_episode",
-           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "PreviewPolicy", "load_sb3", "training_overrides"]
+           "MODEL_POLICIES", "DEFAULT_SKYHOOK", "SEMI_ACTIVE_RANGE", "PreviewPolicy", "load_sb3", "training_overrides"]
 
-MODEL_POLICIES = ("passive", "skyhook", "lqr", "preview_lqr")
+MODEL_POLICIES = ("passive", "skyhook", "lqr", "preview_lqr", "clipped_optimal")
 """Names of the model-based policies of :func:`make_policy`."""
+
+SEMI_ACTIVE_RANGE = (0.2, 2.7)
+"""Damping range of the ``clipped_optimal`` policy on an active environment, over each corner's passive ``cs`` [-]
+(300-4050 N s/m on the passenger quarter car, about the range of ``QuarterCarSemiActive-v0``)."""
 
 DEFAULT_SKYHOOK = 8.0
 """Skyhook damping per unit of the sprung mass over each corner [N s/m per kg] (3 kN s/m for the 375 kg passenger
@@ -127,13 +131,16 @@ class _Passive:
 
 
 def make_policy(name: str, env, **options):
-    """A model-based policy for ``env``: ``"passive"``, ``"skyhook"`` or ``"lqr"``.
+    """A model-based policy for ``env``: one of :data:`MODEL_POLICIES`.
 
     ``skyhook``: :class:`vv_mujoco.control.Skyhook`, ``c_sky`` (default :data:`DEFAULT_SKYHOOK` x sprung mass per
     corner) in active mode, or the continuous semi-active mode within the environment's damping range. ``lqr``:
     :class:`vv_mujoco.control.LQR` with ``weights`` (default: the ``[reward.lq]`` weights of an ``lq`` reward, else
     :data:`vv_mujoco.control.DEFAULT_LQR_WEIGHTS`), active environments only. ``preview_lqr``: the same weights in
     :class:`vv_mujoco.control.PreviewLQR` over the spec's preview distance (:class:`PreviewPolicy`).
+    ``clipped_optimal``: :class:`vv_mujoco.control.ClippedOptimal` following that LQR, within ``c_min`` and ``c_max``
+    [N s/m] (default: the semi-active environment's range, or :data:`SEMI_ACTIVE_RANGE` times each corner's ``cs``
+    on an active one).
     """
     from .. import control
 
@@ -147,16 +154,22 @@ def make_policy(name: str, env, **options):
         if base.active:
             return ControllerPolicy(control.Skyhook(c_sky, vehicle=vehicle), name)
         act = base.config.actuator
-        return ControllerPolicy(control.Skyhook(c_sky, mode="continuous", vehicle=vehicle, c_min=act["c_min"],
-                                                c_max=act["c_max"]), name)
-    if name in ("lqr", "preview_lqr"):
-        _known_options(name, options, {"weights"})
-        if not base.active:
-            raise ParameterError(f"policy {name!r} needs an active actuator; this environment is semi-active")
+        return ControllerPolicy(control.Skyhook(c_sky, mode="continuous", vehicle=vehicle, c_min=act.c_min,
+                                                c_max=act.c_max), name)
+    if name in ("lqr", "preview_lqr", "clipped_optimal"):
+        _known_options(name, options, {"weights"} | ({"c_min", "c_max"} if name == "clipped_optimal" else set()))
         reward = base.config.reward
         weights = options.get("weights")
         if weights is None and reward.kind == "lq":
             weights = reward.lq
+        if name == "clipped_optimal":
+            act, cs = base.config.actuator, np.array([c.cs for c in vehicle.layout().corners])
+            low, high = (act.c_min, act.c_max) if not base.active else (SEMI_ACTIVE_RANGE[0] * cs,
+                                                                       SEMI_ACTIVE_RANGE[1] * cs)
+            return ControllerPolicy(control.ClippedOptimal(control.LQR(vehicle, weights), vehicle,
+                                                           options.get("c_min", low), options.get("c_max", high)), name)
+        if not base.active:
+            raise ParameterError(f"policy {name!r} needs an active actuator; this environment is semi-active")
         if name == "preview_lqr":
             if not base.config.observation.preview_points or base.nc != 1:
                 raise ParameterError("policy 'preview_lqr' needs a one-corner car whose observation previews the road "

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._checks import ParameterError
+from ..bounds import RATIO_LIMIT
 from ..control.lqr import DEFAULT_LQR_WEIGHTS
 from .checker import Checker, SpecError
 
@@ -52,8 +53,9 @@ of an onboard ISO 2631 Wk filter of the body accelerometer, speed, the previous 
 OBSERVATIONS = MEASURED_OBSERVATIONS + ("state",)
 """Every observation signal; ``"state"`` is the full state of the analytic twin plus the road under each wheel."""
 
-EVENT_TYPES = ("CosineBump", "HalfSineBump", "SpeedHump", "Pothole")
-"""Road events a spec may place (classes of :mod:`vv_mujoco.roads`; fields ``height`` or ``depth``, ``length``)."""
+EVENT_TYPES = ("CosineBump", "HalfSineBump", "SpeedHump", "Pothole", "Step")
+"""Road events a spec may place (classes of :mod:`vv_mujoco.roads`; fields ``height`` (a Step's may be negative, a
+step down) or ``depth``, and ``length``, a Step's ramp length)."""
 
 _ROAD_CLASSES = tuple("ABCDEFGH")
 _ACTUATORS = ("active", "semi_active")
@@ -79,13 +81,18 @@ class VehicleSpec:
     params: dict = _doc({}, "overrides of the preset's top-level number fields [SI units of each field]")
     randomize: dict = _doc({}, "per-episode uniform factor in [1 - r, 1 + r] on these fields (r <= 0.5); "
                                "corner fields (mu, ks, cs, kt, ct) scale every corner")
+    stops: dict = _doc({}, "bump stops at every corner (Jazar & Marzbani 2024, §3.3.2, eq. 3.3): compression and "
+                           "rebound, the travel from equilibrium to each stop [m], and ratio, the stop's slope over "
+                           "the corner's ks [-] (the book: 5-20); empty: none")
 
     def make(self):
-        """The parameter object: the preset with ``params`` applied."""
+        """The parameter object: the preset with ``params`` and ``stops`` applied."""
         from .. import presets
+        from ..variants import with_stops
 
         vehicle = getattr(presets, self.preset)()
-        return dataclasses.replace(vehicle, **self.params) if self.params else vehicle
+        vehicle = dataclasses.replace(vehicle, **self.params) if self.params else vehicle
+        return with_stops(vehicle, **self.stops) if self.stops else vehicle
 
 
 @dataclass(frozen=True)
@@ -95,8 +102,8 @@ class EventSpec:
 
     type: str = _doc(None, f"one of {list(EVENT_TYPES)}")
     probability: float = _doc(1.0, "share of the episodes with the event, in [0, 1]")
-    amplitude: tuple = _doc((0.0, 0.0), "height, or depth of a Pothole [m]")
-    length: tuple = _doc((1.0, 1.0), "length along the road [m]")
+    amplitude: tuple = _doc((0.0, 0.0), "height (a Step's: negative steps down), or depth of a Pothole [m]")
+    length: tuple = _doc((1.0, 1.0), "length along the road (a Step's ramp) [m]")
     start: tuple = _doc((0.0, 0.0), "distance of its leading edge from the start of the road [m]")
 
 
@@ -298,7 +305,8 @@ def _merge(base: dict, override: dict) -> dict:
     """Deep merge of two spec tables (override wins; lists are replaced)."""
     out = copy.deepcopy(base)
     for key, value in override.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict) and key not in ("params", "randomize"):
+        if isinstance(value, dict) and isinstance(out.get(key), dict) and key not in ("params", "randomize",
+                                                                                       "stops"):
             out[key] = _merge(out[key], value)
         else:
             out[key] = copy.deepcopy(value)
@@ -327,7 +335,29 @@ def _vehicle(chk: Checker, table: dict) -> VehicleSpec:
     spread = {key: chk.number(f"vehicle.randomize.{key}", value, 0.0, 0.5,
                               "(relative half-range: the value is scaled by a uniform factor in [1 - r, 1 + r])")
               for key, value in randomize.items()}
-    return VehicleSpec(preset=preset, params=params, randomize=spread)
+    stops = _stops(chk, table.get("stops", {}), spread.get("ks", 0.0))
+    made = VehicleSpec(preset=preset, params=params, randomize=spread, stops=stops)
+    try:
+        made.make()
+    except ParameterError as error:
+        chk.fail("vehicle.stops", f"gives an invalid vehicle: {error}")
+    return made
+
+
+def _stops(chk: Checker, table: dict, ks_spread: float) -> dict:
+    """``[vehicle.stops]``: all three keys or none; the slope ratio at least the largest randomized ks factor."""
+    if not table:
+        return {}
+    keys = {"compression", "rebound", "ratio"}
+    chk.keys("vehicle.stops", table, keys)
+    missing = sorted(keys - set(table))
+    if missing:
+        chk.fail(f"vehicle.stops.{missing[0]}", "is required with any other key of vehicle.stops")
+    out = {key: chk.number(f"vehicle.stops.{key}", table[key], 0.0, 1.0, "m (from static equilibrium)",
+                           low_open=True) for key in ("compression", "rebound")}
+    out["ratio"] = chk.number("vehicle.stops.ratio", table["ratio"], 1.0 + ks_spread, RATIO_LIMIT,
+                              "(stop slope over ks; at least 1 + vehicle.randomize.ks)")
+    return out
 
 
 def _tracks(chk: Checker, value):
@@ -345,9 +375,13 @@ def _event(chk: Checker, field: str, event: dict, dx: float, shortest: float) ->
         chk.fail(f"{field}.{other}", f"does not apply to a {kind} (use {key})")
     if key not in event:
         chk.fail(f"{field}.{key}", f"is required for a {kind} [m]")
+    amplitude = chk.span(f"{field}.{key}", event[key], -1.0 if kind == "Step" else 0.0, 1.0, "m",
+                         low_open=kind != "Step")
+    if amplitude[0] * amplitude[1] <= 0.0:
+        chk.fail(f"{field}.{key}", f"must be non-zero and of one sign over its range [m], got {event[key]!r}")
     return EventSpec(
         type=kind, probability=chk.number(f"{field}.probability", event.get("probability", 1.0), 0.0, 1.0),
-        amplitude=chk.span(f"{field}.{key}", event[key], 0.0, 1.0, "m", low_open=True),
+        amplitude=amplitude,
         length=chk.span(f"{field}.length", event.get("length", 1.0), 4 * dx, 100.0,
                         f"m (at least 4 road grid steps of {dx:g} m)"),
         start=chk.span(f"{field}.start", event.get("start", 0.5 * shortest), 0.0, 1e5,

@@ -204,7 +204,7 @@ class SuspensionEnv(gym.Env):
         self._episode_count = 0
         self._needs_reset = True
         self._scene = None
-        self._view = None
+        self._view = self._road_input = None
 
     @property
     def plant(self):
@@ -331,7 +331,9 @@ class SuspensionEnv(gym.Env):
         plant.set_state(view.data, self.cars.state(0))
         i = min(k * self.frame_skip, self.cars.nstep - 1)
         t = (i + 0.5) * self.physics_dt
-        z, rate = RoadInput(self.road).at(plant.layout, Speed(self.speed), t)
+        if self._road_input is None or self._road_input[0] is not self.road:
+            self._road_input = (self.road, RoadInput(self.road))  # once per episode: it validates the road
+        z, rate = self._road_input[1].at(plant.layout, Speed(self.speed), t)
         view.road, view.road_rate = z[0], rate[0]
         return view
 
@@ -369,5 +371,5 @@ class SuspensionEnv(gym.Env):
     # --------------------------------------------------------------------------------------------- pickling
     def __getstate__(self):
         state = self.__dict__.copy()
-        state["_scene"] = state["_view"] = None
+        state["_scene"] = state["_view"] = state["_road_input"] = None
         return state
