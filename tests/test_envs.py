@@ -666,6 +666,24 @@ def test_semi_active_skyhook_policy_lowers_the_body_acceleration():
     assert metrics["skyhook"]["dynamic_tire_load"] > metrics["passive"]["dynamic_tire_load"]
 
 
+def test_a_policy_whose_episode_ends_before_the_scored_part_gets_nan_not_a_crash():
+    """Asserts envs.benchmark.score keeps going when a policy's episodes end within SKIP_SECONDS (here after one
+    step): that policy's cost and ride metrics are NaN, and the baselines' rows are scored as usual."""
+    from vv_mujoco.envs.benchmark import METRICS, score
+
+    class Quits:
+        def step(self, env, obs):
+            obs, reward, _, truncated, info = env.step(np.zeros(env.action_space.shape, np.float32))
+            return obs, reward, True, truncated, info
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the mean of no rewards
+        rows = {r.policy: r for r in score("vv_mujoco/QuarterCarActiveLQ-v0", {"quits": Quits()}, seeds=2,
+                                           episode_seconds=3.0, classes=["B"], speeds=[10.0])}
+    assert np.isnan([rows["quits"].cost, *(getattr(rows["quits"], k) for k in METRICS)]).all()
+    assert np.isfinite([rows["lqr"].cost, *(getattr(rows["lqr"], k) for k in METRICS)]).all()
+
+
 @pytest.mark.slow
 def test_the_linear_suite_warns_where_the_wheels_lift_off():
     """Asserts envs.benchmark.score on the full car's linear suite at class C and 20 m/s (2 held-out roads) warns

@@ -54,6 +54,7 @@ from ..metrics import ride_metrics
 from ..metrics.comfort import first_sample
 from ..metrics.vehicle import corner_labels
 from ..params import element
+from ..plant import SimulationError
 from .optimum import lq_optimum, task_road
 from .policies import ControllerPolicy, make_policy
 from .spec import TRAIN_ROAD_SEEDS
@@ -213,10 +214,14 @@ def _episode(env, policy, road_class: str, speed: float, road_seed: int) -> tupl
 
 
 def _metrics(base) -> dict:
-    """:data:`METRICS` of the episode just run."""
-    trajectory = base.trajectory()
+    """:data:`METRICS` of the episode just run (NaN for a run that diverged or ended within :data:`SKIP_SECONDS`)."""
     stop = base.config.limits.bump_stop
-    m = ride_metrics(trajectory, travel_limit=stop, compression_limit=stop, rebound_limit=stop, skip=SKIP_SECONDS)
+    try:
+        trajectory = base.trajectory()
+        m = ride_metrics(trajectory, travel_limit=stop, compression_limit=stop, rebound_limit=stop,
+                         skip=SKIP_SECONDS)
+    except (SimulationError, ParameterError):
+        return dict.fromkeys(METRICS, math.nan)
     labels = corner_labels(trajectory.corners, trajectory.suspension_travel.shape[1])
 
     def per_corner(key):
@@ -263,7 +268,8 @@ def score(env_id: str, policies=None, *, suite: str = "linear", seeds: int = 5, 
     seeds : int
         Held-out roads per condition (road seeds ``TRAIN_ROAD_SEEDS + i``), >= 2.
     episode_seconds : float, optional
-        Episode length [s], longer than :data:`SKIP_SECONDS` (default the suite's).
+        Episode length [s], longer than :data:`SKIP_SECONDS` (default the suite's; the events suite's last event
+        starts 125 m down the road, 12.5 s at 10 m/s, and a shorter episode does not reach it).
     classes, speeds : sequence, optional
         A subset of the suite's road classes and speeds [m/s] (default all of them).
     progress : callable, optional
