@@ -1,6 +1,8 @@
-"""Train a stable-baselines3 agent (SAC, TD3 or PPO) on any registered vv_mujoco environment.
+"""Train a stable-baselines3 agent (SAC, TD3 or PPO), or a linear policy by augmented random search (ARS), on any
+registered vv_mujoco environment.
 
     python scripts/train.py vv_mujoco/QuarterCarActive-v0 --algo sac --steps 200000 --out runs/qc_sac
+    python scripts/train.py vv_mujoco/QuarterCarActiveLQ-v0 --algo ars --steps 3200000 --out runs/qc_ars
 
 Settings are chosen for a 2-core CPU machine: 64x64 networks, one torch thread, off-policy updates every 4 steps
 (2 gradient steps each), PPO on 4 environments with VecNormalize (saved beside the model). The training cars run in
@@ -14,6 +16,14 @@ final and the best policy (chosen on the evaluation roads) are compared with the
 further held-out roads (ISO 2631 a_w, r.m.s. travel, dynamic tire load), and everything is written to
 ``OUT/train.json``. Files in OUT: ``model.zip``, ``best_model.zip``, ``vecnormalize.pkl`` and
 ``best_vecnormalize.pkl`` (PPO), ``evaluations.npz``, ``checkpoints/``, ``train.json``.
+
+``--algo ars`` (:func:`vv_mujoco.envs.ars.train_ars`, Mania et al. 2018) searches a linear policy of the
+observation, ``2 N`` cars of the native vector env per iteration on one training road; ``--steps`` env steps make
+``steps / (2 N max_episode_steps)`` iterations; ``--hyper`` sets the fields of :class:`vv_mujoco.envs.ars.ARS`
+(``directions``, ``top``, ``noise``, ``step``). Every ``--eval-freq`` steps the policy's mean return on the
+evaluation roads is printed and kept in ``evaluations.npz``; the final policy (no selection) is saved as
+``model.npz`` (a :class:`~vv_mujoco.envs.ars.LinearPolicy`, which ``vv-mujoco benchmark --policy`` takes) and
+compared with the passive car like the others.
 """
 
 from __future__ import annotations
@@ -26,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-ALGOS = ("sac", "td3", "ppo")
+ALGOS = ("sac", "td3", "ppo", "ars")
 
 
 def _algo_settings(algo: str, args) -> dict:
@@ -100,17 +110,18 @@ def held_out_seeds(count: int) -> list[int]:
     return [TRAIN_ROAD_SEEDS + i for i in range(count)]
 
 
-def compare_with_passive(env_id: str, model, norm, seeds, env_kwargs=None) -> dict:
-    """Mean ride metrics of the learned policy and of the passive car on the same held-out roads, their change in
-    percent, and on how many of the roads the learned policy is lower (better) in each metric."""
+def compare_with_passive(env_id: str, learned, seeds, env_kwargs=None) -> dict:
+    """Mean ride metrics of the ``learned`` policy (an object with ``step(env, obs)``) and of the passive car on the
+    same held-out roads, their change in percent, and on how many of the roads the learned policy is lower (better)
+    in each metric."""
     import gymnasium as gym
 
-    from vv_mujoco.envs.policies import SB3Policy, make_policy, run_episode
+    from vv_mujoco.envs.policies import make_policy, run_episode
 
     keys = ("a_w", "travel_rms", "dynamic_tire_load", "separation_fraction", "bump_stop_strikes", "reward")
     env = gym.make(env_id, **(env_kwargs or {}))
     results, per_road = {}, {}
-    for name, policy in (("passive", make_policy("passive", env)), ("learned", SB3Policy(model=model, norm=norm))):
+    for name, policy in (("passive", make_policy("passive", env)), ("learned", learned)):
         rows = per_road[name] = []
         for seed in seeds:
             info, _ = run_episode(env, policy, seed=seed, options={"road_seed": seed})
@@ -141,7 +152,81 @@ def _print_comparison(title: str, c: dict) -> None:
     print(f"{'roads better':16}{better['a_w']:12d}{better['travel_rms']:12d}{better['dynamic_tire_load']:12d}")
 
 
+def suite_overrides(env_id: str, suite: str | None, overrides: dict) -> dict:
+    """The spec overrides of ``--suite`` (a benchmark suite's events, bump stops, force limit, road classes and
+    speeds: :meth:`vv_mujoco.envs.benchmark.Suite.training_overrides`) with the ``--override`` entries over them."""
+    if suite is None:
+        return overrides
+    import gymnasium as gym
+
+    from vv_mujoco.envs.benchmark import SUITES
+
+    with gym.make(env_id, disable_env_checker=True) as probe:
+        out = SUITES[suite].training_overrides(probe.unwrapped.config)
+    for table, entries in overrides.items():
+        out.setdefault(table, {}).update(entries)
+    return out
+
+
+def train_linear(args, out: Path, argv, overrides: dict) -> int:
+    """``--algo ars``: a linear policy by augmented random search; writes ``model.npz``, ``evaluations.npz`` and
+    ``train.json`` (with the comparison against the passive car on held-out roads)."""
+    from dataclasses import asdict
+
+    import gymnasium as gym
+
+    from vv_mujoco import ParameterError
+    from vv_mujoco.envs.ars import ARS, train_ars
+    from vv_mujoco.envs.policies import run_episode
+
+    probe = gym.make(args.env_id, overrides=overrides, disable_env_checker=True)
+    length = probe.unwrapped.max_episode_steps
+    probe.close()
+    try:
+        hyper = parse_hyper(args.hyper)
+        directions = int(hyper.get("directions", ARS.directions))
+        settings = ARS(iterations=max(1, args.steps // (2 * directions * length)), **hyper)
+    except (TypeError, ParameterError) as error:
+        print(f"train.py: error: --hyper: {error}", file=sys.stderr)
+        return 2
+    per_iteration = 2 * settings.directions * length
+    eval_env = gym.make(args.env_id, road_seeds=held_out_seeds(args.eval_episodes), overrides=overrides)
+    every = max(1, args.eval_freq // per_iteration) if args.eval_freq > 0 else 0
+    evaluations = {"timesteps": [], "results": []}
+
+    def evaluate(iteration, policy):
+        if every and (iteration + 1) % every == 0:
+            returns = [run_episode(eval_env, policy)[0]["episode_metrics"]["reward"] for _ in range(args.eval_episodes)]
+            evaluations["timesteps"].append((iteration + 1) * per_iteration)
+            evaluations["results"].append(returns)
+            print(f"iteration {iteration + 1}/{settings.iterations}: mean return {np.mean(returns):.4g} on "
+                  f"{args.eval_episodes} evaluation roads", flush=True)
+
+    start = time.perf_counter()
+    policy, _ = train_ars(args.env_id, settings, seed=args.seed, overrides=overrides, callback=evaluate)
+    wall = time.perf_counter() - start
+    eval_env.close()
+    policy.save(out / "model.npz")
+    np.savez(out / "evaluations.npz", timesteps=np.array(evaluations["timesteps"]),
+             results=np.array(evaluations["results"]))
+    steps = settings.iterations * per_iteration
+    record = {"env_id": args.env_id, "suite": args.suite, "overrides": overrides, "algo": "ars", "steps": steps, "seed": args.seed,
+              "n_envs": 2 * settings.directions, "vec": "native", "settings": asdict(settings), "wall_seconds": wall,
+              "steps_per_second": steps / wall,
+              "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}
+    print(f"trained ars on {args.env_id} for {settings.iterations} iterations ({steps} steps) in {wall:.0f} s "
+          f"({steps / wall:.0f} steps/s) -> {out / 'model.npz'}")
+    if args.compare > 0:
+        seeds = held_out_seeds(args.eval_episodes + args.compare)[args.eval_episodes:]
+        record["comparison"] = compare_with_passive(args.env_id, policy, seeds, {"overrides": overrides})
+        _print_comparison("comparison", record["comparison"])
+    (out / "train.json").write_text(json.dumps(record, indent=2, default=str))
+    return 0
+
+
 def main(argv=None) -> int:
+    from vv_mujoco.envs.benchmark import SUITES
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("env_id", help="a registered id, e.g. vv_mujoco/QuarterCarActive-v0")
@@ -170,6 +255,9 @@ def main(argv=None) -> int:
                         help="train on the reward minus the passive car's on the same road (lower variance, same "
                              "optimum; evaluations and comparisons use the plain reward)")
     parser.add_argument("--sde", action="store_true", help="state-dependent exploration (gSDE; SAC and PPO)")
+    parser.add_argument("--suite", choices=sorted(SUITES), default=None,
+                        help="train on a benchmark suite's conditions (vv_mujoco.envs.benchmark.SUITES: its events, "
+                             "bump stops, force limit, road classes and speeds); --override entries apply over them")
     parser.add_argument("--override", action="append", default=[], metavar="TABLE.KEY=VALUE",
                         help="override a spec entry (JSON value), e.g. reward.tire_load=40; repeatable")
     parser.add_argument("--hyper", action="append", default=[], metavar="KEY=VALUE",
@@ -190,6 +278,16 @@ def main(argv=None) -> int:
         return 2
 
     import gymnasium as gym
+
+    import vv_mujoco  # noqa: F401  (registers the environments)
+
+    if args.env_id not in gym.registry:
+        ids = sorted(i for i in gym.registry if i.startswith("vv_mujoco/"))
+        print(f"train.py: error: unknown environment {args.env_id!r}; registered: {ids}", file=sys.stderr)
+        return 2
+    overrides = suite_overrides(args.env_id, args.suite, parse_overrides(args.override))
+    if args.algo == "ars":
+        return train_linear(args, out, argv, overrides)
     import torch
     from stable_baselines3 import PPO, SAC, TD3
     from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
@@ -197,7 +295,6 @@ def main(argv=None) -> int:
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import VecNormalize
 
-    import vv_mujoco  # noqa: F401  (registers the environments)
     from vv_mujoco.envs.sb3 import NativeVecEnv
     from vv_mujoco.envs.wrappers import RelativeToPassive
 
@@ -212,16 +309,10 @@ def main(argv=None) -> int:
             self.model.get_vec_normalize_env().save(str(self.path))
             return True
 
-    if args.env_id not in gym.registry:
-        ids = sorted(i for i in gym.registry if i.startswith("vv_mujoco/"))
-        print(f"train.py: error: unknown environment {args.env_id!r}; registered: {ids}", file=sys.stderr)
-        return 2
     torch.set_num_threads(max(1, args.threads))
     algo = args.algo
     n_envs = args.n_envs or (4 if algo == "ppo" else 1)
     normalize = algo == "ppo"
-
-    overrides = parse_overrides(args.override)
     if args.vec == "native":  # the same cars, seeds and infos as make_vec_env's DummyVecEnv, in one rollout a step
         env = NativeVecEnv(args.env_id, n_envs, overrides=overrides, relative_to_passive=args.relative_to_passive)
         env.seed(args.seed)
@@ -266,7 +357,7 @@ def main(argv=None) -> int:
     if normalize:
         env.save(str(out / "vecnormalize.pkl"))
         norm = env
-    record = {"env_id": args.env_id, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed,
+    record = {"env_id": args.env_id, "suite": args.suite, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed,
               "n_envs": n_envs, "vec": args.vec, "relative_to_passive": args.relative_to_passive,
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
@@ -275,14 +366,15 @@ def main(argv=None) -> int:
     print(f"trained {algo} on {args.env_id} for {args.steps} steps in {wall:.0f} s "
           f"({args.steps / wall:.0f} steps/s) -> {out / 'model.zip'}")
     if args.compare > 0:
-        from vv_mujoco.envs.policies import load_sb3
+        from vv_mujoco.envs.policies import SB3Policy, load_sb3
 
         seeds = held_out_seeds(args.eval_episodes + args.compare)[args.eval_episodes:]
         saved = {"comparison": (model, norm)}
         if (out / "best_model.zip").is_file():  # chosen on the evaluation roads, compared on the others
             saved["comparison_best"] = load_sb3(out / "best_model.zip")
         for key, (policy, stats) in saved.items():
-            record[key] = compare_with_passive(args.env_id, policy, stats, seeds, {"overrides": overrides})
+            record[key] = compare_with_passive(args.env_id, SB3Policy(model=policy, norm=stats), seeds,
+                                               {"overrides": overrides})
             _print_comparison(key, record[key])
         (out / "train.json").write_text(json.dumps(record, indent=2, default=str))
     return 0

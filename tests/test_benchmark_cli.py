@@ -56,7 +56,7 @@ def test_a_rerun_reproduces_every_number_and_the_three_files_agree(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--seeds", "1"], "--seeds must be"),
     (["--ids", "vv_mujoco/QuarterCarActive-v0"], "--ids: ['vv_mujoco/QuarterCarActive-v0'] are not lq tasks"),
-    (["--policy", "model.zip"], "--policy takes NAME=PATH.zip"),
+    (["--policy", "model.zip"], "--policy takes NAME=PATH"),
     (["--policy", "ppo=missing.zip", "--ids", TASK], "missing.zip"),
 ])
 def test_bad_options_exit_2_with_one_line(argv, message, tmp_path, capsys):

@@ -46,6 +46,49 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
     assert played["steps"] == 100 and np.isfinite(played["a_w"]) and "a_w" in capsys.readouterr().out
 
 
+def test_ars_training_saves_a_linear_policy_that_rollout_plays_back(tmp_path):
+    """Asserts `--algo ars` turns `--steps` into iterations of 32 one-second episodes at 50 Hz (32000 steps: 20),
+    evaluates every `--eval-freq` steps on held-out roads, compares with the passive car, writes model.npz with the
+    settings and overrides in train.json, and that `vv-mujoco rollout PATH.npz` plays the policy back in that environment."""
+    out = tmp_path / "ars"
+    args = ["vv_mujoco/QuarterCarActiveLQ-v0", "--algo", "ars", "--steps", "32000", "--eval-freq", "16000",
+            "--eval-episodes", "1", "--compare", "1", "--out", str(out), "--override", "timing.episode_seconds=1",
+            "--override", "timing.control_hz=50", "--hyper", "noise=0.05"]
+    assert _train_script().main(args) == 0
+    record = json.loads((out / "train.json").read_text())
+    assert record["algo"] == "ars" and record["steps"] == 32000 and record["n_envs"] == 32
+    assert record["settings"] == {"iterations": 20, "directions": 16, "top": 8, "noise": 0.05, "step": 0.002}
+    assert set(record["comparison"]) == {"passive", "learned", "change_percent", "roads_better"}
+    assert list(np.load(out / "evaluations.npz")["timesteps"]) == [16000, 32000]
+    metrics = tmp_path / "metrics.json"
+    assert cli.main(["rollout", "vv_mujoco/QuarterCarActiveLQ-v0", "--policy", str(out / "model.npz"),
+                     "--seconds", "2", "--json", str(metrics)]) == 0
+    assert json.loads(metrics.read_text())["steps"] == 100  # 2 s at the recorded 50 Hz
+
+
+def test_suite_training_takes_the_suites_conditions_with_overrides_over_them():
+    """Asserts `--suite rough` trains on the rough suite's classes D-E at 10-20 m/s with the book's stops (8 cm,
+    slope 10 ks) and the force limit 0.8 ms g of the passenger quarter car (375 kg), and that an `--override` of
+    the same table replaces only its own entry."""
+    import vv_mujoco as vv
+
+    got = _train_script().suite_overrides("vv_mujoco/QuarterCarActiveLQ-v0", "rough",
+                                          {"road": {"classes": ["E"]}})
+    assert got["road"] == {"classes": ["E"], "speed": [10.0, 20.0]}
+    assert got["vehicle"]["stops"] == {"compression": 0.08, "rebound": 0.08, "ratio": 10.0}
+    ms = vv.presets.passenger_quarter_car().ms
+    assert got["actuator"]["force_limit"] == pytest.approx(0.8 * ms * 9.81, rel=1e-3)
+    assert _train_script().suite_overrides("vv_mujoco/QuarterCarActiveLQ-v0", None, {"a": {"b": 1}}) == {"a": {"b": 1}}
+
+
+def test_ars_rejects_an_unknown_setting(tmp_path, capsys):
+    """Asserts an ARS `--hyper` that is not a field of vv_mujoco.envs.ars.ARS exits 2 naming the problem."""
+    args = ["vv_mujoco/QuarterCarActiveLQ-v0", "--algo", "ars", "--steps", "1000", "--hyper", "batch=3",
+            "--out", str(tmp_path / "x")]
+    assert _train_script().main(args) == 2
+    assert "batch" in capsys.readouterr().err
+
+
 @pytest.mark.slow
 def test_ppo_saves_vecnormalize_statistics_with_the_model(tmp_path):
     """Asserts PPO trains with VecNormalize and saves its statistics beside the final model, the best model and

@@ -267,7 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
     roll.add_argument("env_id", help="a registered id (vv_mujoco/QuarterCarActive-v0), a shipped spec name or a "
                                      "spec file")
     roll.add_argument("--policy", default="passive",
-                      help="passive, skyhook, lqr, preview_lqr, clipped_optimal, or PATH.zip (a saved SB3 model)")
+                      help="passive, skyhook, lqr, preview_lqr, clipped_optimal, PATH.zip (a saved SB3 model) or "
+                           "PATH.npz (an ARS linear policy)")
     roll.add_argument("--video", default=None, help="write an mp4 here (folders are created)")
     roll.add_argument("--seconds", type=float, default=10.0, help="episode length [s]")
     roll.add_argument("--seed", type=int, default=0, help="environment seed (road class, speed, realization)")

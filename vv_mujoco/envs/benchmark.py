@@ -32,8 +32,8 @@ Baselines: the passive car; skyhook, groundhook and a 50/50 hybrid, each with th
 expected cost on the twin (:func:`vv_mujoco.control.tuned_hook`); the LQR; the clipped-optimal semi-active damper
 that follows the LQR within :data:`~vv_mujoco.envs.policies.SEMI_ACTIVE_RANGE`
 (:class:`vv_mujoco.control.ClippedOptimal`, commanded as the equivalent active force); the preview LQR where the
-road ahead is observed. Any other policy (a trained SB3 model: :func:`~vv_mujoco.envs.policies.as_policy`) is
-scored the same way (Tseng & Hrovat 2015, Vehicle System Dynamics 53(7):1034-1062, on scoring suspension
+road ahead is observed. Any other policy (a trained SB3 model or an ARS linear policy of
+:mod:`vv_mujoco.envs.ars`: :func:`~vv_mujoco.envs.policies.as_policy`) is scored the same way (Tseng & Hrovat 2015, Vehicle System Dynamics 53(7):1034-1062, on scoring suspension
 controllers against their optimum).
 """
 
@@ -106,6 +106,13 @@ class Suite:
             loads = lm.static_loads()
             least = min(loads[element("spring", c)] for c in lm.layout.corner_names)
             out["actuator"] = {"force_limit": float(self.force_ratio * least)}
+        return out
+
+    def training_overrides(self, config) -> dict:
+        """:meth:`overrides` plus the suite's road classes and speed range: the spec overrides that train a policy
+        on the suite's conditions (on training roads; the suite scores on held-out ones)."""
+        out = self.overrides(config)
+        out.setdefault("road", {}).update(classes=list(self.classes), speed=[min(self.speeds), max(self.speeds)])
         return out
 
 

@@ -64,8 +64,9 @@ def add_benchmark_command(subparsers) -> argparse.ArgumentParser:
     bench.add_argument("--seeds", type=int, default=None, help="held-out roads per condition (default: the suite's)")
     bench.add_argument("--episode-seconds", type=float, default=None,
                        help="episode length [s] (default: each suite's, 10 s; events 15 s)")
-    bench.add_argument("--policy", action="append", default=[], metavar="NAME=PATH.zip",
-                       help="also score a saved SB3 model (trained on the task; pass its --ids)")
+    bench.add_argument("--policy", action="append", default=[], metavar="NAME=PATH",
+                       help="also score a saved policy: an SB3 model (.zip) or an ARS linear policy (.npz) of "
+                            "scripts/train.py, trained on the task (pass its --ids)")
     bench.set_defaults(func=benchmark_command)
     return bench
 
@@ -81,7 +82,7 @@ def benchmark_command(args) -> int:
     seeds = run["seeds"] if args.seeds is None else integer("--seeds", args.seeds, 2, math.inf, "roads")
     policies = [p.split("=", 1) for p in args.policy]
     if any(len(p) != 2 or not all(p) for p in policies):
-        raise ParameterError(f"--policy takes NAME=PATH.zip, got {args.policy}")
+        raise ParameterError(f"--policy takes NAME=PATH, got {args.policy}")
     ids = args.ids or default_ids()
     unknown = [i for i in ids if i not in lq_ids()]
     if unknown:

@@ -270,9 +270,14 @@ class SB3Policy:
 
 
 def as_policy(spec: str, env):
-    """A policy from a name of :data:`MODEL_POLICIES` or a path to a saved model (.zip)."""
+    """A policy from a name of :data:`MODEL_POLICIES`, a path to a saved stable-baselines3 model (.zip) or to a
+    :class:`~vv_mujoco.envs.ars.LinearPolicy` (.npz)."""
     if spec in MODEL_POLICIES:
         return make_policy(spec, env)
+    if Path(spec).suffix == ".npz":
+        from .ars import LinearPolicy
+
+        return LinearPolicy.load(spec)
     return SB3Policy(spec)
 
 
