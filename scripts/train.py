@@ -2,7 +2,7 @@
 registered vv_mujoco environment.
 
     python scripts/train.py vv_mujoco/QuarterCarActive-v0 --algo sac --steps 200000 --out runs/qc_sac
-    python scripts/train.py vv_mujoco/QuarterCarActiveLQ-v0 --algo ars --steps 3200000 --out runs/qc_ars
+    python scripts/train.py vv_mujoco/QuarterCarActiveLQ-v0 --algo ars --steps 6400000 --out runs/qc_ars
 
 Settings are chosen for a 2-core CPU machine: 64x64 networks, one torch thread, off-policy updates every 4 steps
 (2 gradient steps each), PPO on 4 environments with VecNormalize (saved beside the model). The training cars run in
@@ -196,7 +196,8 @@ def train_linear(args, out: Path, argv, overrides: dict) -> int:
 
     def evaluate(iteration, policy):
         if every and (iteration + 1) % every == 0:
-            returns = [run_episode(eval_env, policy)[0]["episode_metrics"]["reward"] for _ in range(args.eval_episodes)]
+            returns = [run_episode(eval_env, policy)[0]["episode_metrics"]["reward"]
+                       for _ in range(args.eval_episodes)]
             evaluations["timesteps"].append((iteration + 1) * per_iteration)
             evaluations["results"].append(returns)
             print(f"iteration {iteration + 1}/{settings.iterations}: mean return {np.mean(returns):.4g} on "
@@ -210,9 +211,9 @@ def train_linear(args, out: Path, argv, overrides: dict) -> int:
     np.savez(out / "evaluations.npz", timesteps=np.array(evaluations["timesteps"]),
              results=np.array(evaluations["results"]))
     steps = settings.iterations * per_iteration
-    record = {"env_id": args.env_id, "suite": args.suite, "overrides": overrides, "algo": "ars", "steps": steps, "seed": args.seed,
-              "n_envs": 2 * settings.directions, "vec": "native", "settings": asdict(settings), "wall_seconds": wall,
-              "steps_per_second": steps / wall,
+    record = {"env_id": args.env_id, "suite": args.suite, "overrides": overrides, "algo": "ars", "steps": steps,
+              "seed": args.seed, "n_envs": 2 * settings.directions, "vec": "native", "settings": asdict(settings),
+              "wall_seconds": wall, "steps_per_second": steps / wall,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}
     print(f"trained ars on {args.env_id} for {settings.iterations} iterations ({steps} steps) in {wall:.0f} s "
           f"({steps / wall:.0f} steps/s) -> {out / 'model.npz'}")
@@ -357,8 +358,8 @@ def main(argv=None) -> int:
     if normalize:
         env.save(str(out / "vecnormalize.pkl"))
         norm = env
-    record = {"env_id": args.env_id, "suite": args.suite, "overrides": overrides, "algo": algo, "steps": args.steps, "seed": args.seed,
-              "n_envs": n_envs, "vec": args.vec, "relative_to_passive": args.relative_to_passive,
+    record = {"env_id": args.env_id, "suite": args.suite, "overrides": overrides, "algo": algo, "steps": args.steps,
+              "seed": args.seed, "n_envs": n_envs, "vec": args.vec, "relative_to_passive": args.relative_to_passive,
               "settings": {k: v for k, v in settings.items() if k != "action_noise"}, "wall_seconds": wall,
               "steps_per_second": args.steps / wall, "torch_threads": args.threads,
               "command": "python scripts/train.py " + " ".join(argv if argv is not None else sys.argv[1:])}

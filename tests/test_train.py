@@ -49,7 +49,8 @@ def test_sac_smoke_training_saves_a_policy_that_rollout_plays_back(tmp_path, cap
 def test_ars_training_saves_a_linear_policy_that_rollout_plays_back(tmp_path):
     """Asserts `--algo ars` turns `--steps` into iterations of 32 one-second episodes at 50 Hz (32000 steps: 20),
     evaluates every `--eval-freq` steps on held-out roads, compares with the passive car, writes model.npz with the
-    settings and overrides in train.json, and that `vv-mujoco rollout PATH.npz` plays the policy back in that environment."""
+    settings and overrides in train.json, and that `vv-mujoco rollout PATH.npz` plays the policy back in that
+    environment."""
     out = tmp_path / "ars"
     args = ["vv_mujoco/QuarterCarActiveLQ-v0", "--algo", "ars", "--steps", "32000", "--eval-freq", "16000",
             "--eval-episodes", "1", "--compare", "1", "--out", str(out), "--override", "timing.episode_seconds=1",

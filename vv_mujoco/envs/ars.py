@@ -10,14 +10,15 @@ updated by
            \\left[r(W + \\nu\\delta_k) - r(W - \\nu\\delta_k)\\right] \\delta_k
 
 over the ``b`` directions with the largest ``max(r+, r-)``, with ``r`` an episode's return and ``sigma_R`` the
-standard deviation of the ``2 b`` returns used; ``mu`` and ``sigma`` are updated after each iteration
-with the observations of its episodes (starting from one episode of the passive car). One iteration is one episode of ``2 N`` cars of
-:func:`vv_mujoco.make_vec`, all on the same training road (common random numbers): an episode's return scales with
-the road's class and speed over more than a decade, and on one road the differences ``r+ - r-`` carry none of
-that. The policy learns from the returns alone (model-free); no twin or gradient is used.
+standard deviation of the ``2 b`` returns used; ``mu`` and ``sigma`` are updated after each iteration with the
+observations of its episodes (starting from one episode of the passive car). One iteration is one episode of
+``2 N`` cars of :func:`vv_mujoco.make_vec`, all on the same training road (common random numbers): an episode's
+return scales with the road's class and speed over more than a decade, and on one road the differences
+``r+ - r-`` carry none of that. The policy learns from the returns alone (model-free); no twin or gradient is used.
 
-A linear policy suffices for the ``lq`` tasks (``reward.kind = "lq"``): their optimum, the LQR of the twin, is
-linear in the full state that their observation holds.
+A linear policy can be optimal on the full-state ``lq`` tasks (``reward.kind = "lq"``): their optimum, the LQR of
+the twin, is linear in the state their observation holds and the same at every speed. With preview it is not: the
+optimum's gains on the heights ahead change with the speed, which one linear policy cannot follow.
 """
 
 from __future__ import annotations

@@ -33,8 +33,8 @@ expected cost on the twin (:func:`vv_mujoco.control.tuned_hook`); the LQR; the c
 that follows the LQR within :data:`~vv_mujoco.envs.policies.SEMI_ACTIVE_RANGE`
 (:class:`vv_mujoco.control.ClippedOptimal`, commanded as the equivalent active force); the preview LQR where the
 road ahead is observed. Any other policy (a trained SB3 model or an ARS linear policy of
-:mod:`vv_mujoco.envs.ars`: :func:`~vv_mujoco.envs.policies.as_policy`) is scored the same way (Tseng & Hrovat 2015, Vehicle System Dynamics 53(7):1034-1062, on scoring suspension
-controllers against their optimum).
+:mod:`vv_mujoco.envs.ars`: :func:`~vv_mujoco.envs.policies.as_policy`) is scored the same way (Tseng & Hrovat
+2015, Vehicle System Dynamics 53(7):1034-1062, on scoring suspension controllers against their optimum).
 """
 
 from __future__ import annotations
