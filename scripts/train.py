@@ -20,8 +20,9 @@ further held-out roads (ISO 2631 a_w, r.m.s. travel, dynamic tire load), and eve
 ``--algo ars`` (:func:`vv_mujoco.envs.ars.train_ars`, Mania et al. 2018) searches a linear policy of the
 observation, ``2 N`` cars of the native vector env per iteration on one training road; ``--steps`` env steps make
 ``steps / (2 N max_episode_steps)`` iterations; ``--hyper`` sets the fields of :class:`vv_mujoco.envs.ars.ARS`
-(``directions``, ``top``, ``noise``, ``step``). Every ``--eval-freq`` steps the policy's mean return on the
-evaluation roads is printed and kept in ``evaluations.npz``; the final policy (no selection) is saved as
+(``directions``, ``top``, ``noise``, ``step``, and ``schedule=speed`` for gains scheduled on the speed). Every
+``--eval-freq`` steps the policy's mean return on the evaluation roads is printed and kept in ``evaluations.npz``;
+the final policy (no selection) is saved as
 ``model.npz`` (a :class:`~vv_mujoco.envs.ars.LinearPolicy`, which ``vv-mujoco benchmark --policy`` takes) and
 compared with the passive car like the others.
 """

@@ -84,6 +84,65 @@ def test_a_policy_refuses_a_normalization_that_is_not_positive():
         LinearPolicy(np.zeros((1, 2)), ["a", "b"], std=[1.0, 0.0])
 
 
+def test_the_speed_schedule_is_linear_in_the_state_with_gains_affine_in_the_speed(tmp_path):
+    """Asserts the speed-scheduled policy acts ``(W0 + s W1) x`` (x the normalized observation without its speed
+    entry, s the normalized speed), computed here term by term: at the mean state it commands no force at any
+    speed (no constant term, unlike the plain policy's weight on the speed entry), and save/load keeps the
+    schedule."""
+    import gymnasium as gym
+
+    names = gym.make(QC_LQ, overrides=SHORT).unwrapped.observation_names
+    size, v = len(names), list(names).index("speed")
+    mean, std = np.linspace(-0.2, 0.3, size), np.linspace(0.5, 2.0, size)
+    weights = np.linspace(-0.3, 0.4, 2 * (size - 1))[None]
+    policy = LinearPolicy(weights, names, QC_LQ, mean=mean, std=std, schedule="speed")
+    rest = [j for j in range(size) if j != v]
+    for speed in (10.0, 20.0, 30.0):
+        obs = mean + np.linspace(0.1, -0.1, size)
+        obs[v] = speed
+        s = (speed - mean[v]) / std[v]
+        x = [(obs[j] - mean[j]) / std[j] for j in rest]
+        expected = sum((weights[0, i] + s * weights[0, i + size - 1]) * x[i] for i in range(size - 1))
+        assert policy.act(obs) == pytest.approx([np.clip(expected, -1, 1)], rel=1e-6)
+        still = mean.copy()
+        still[v] = speed
+        assert policy.act(still)[0] == 0.0
+    loaded = LinearPolicy.load(policy.save(tmp_path / "scheduled.npz"))
+    assert loaded.schedule == "speed" and np.array_equal(loaded.weights, weights)
+    plain = LinearPolicy(np.ones((1, size)), names, mean=mean, std=std)
+    still = mean.copy()
+    still[v] = 10.0
+    assert plain.act(still)[0] != 0.0
+
+
+def test_a_speed_scheduled_search_reproduces_and_starts_from_the_passive_car():
+    """Asserts the scheduled search gives weights of the scheduled shape, the same ones for the same seed, and
+    that ``W = 0`` scheduled is exactly the passive car."""
+    import gymnasium as gym
+
+    from vv_mujoco.envs.policies import make_policy, run_episode
+
+    settings = ARS(iterations=2, directions=2, top=1, schedule="speed")
+    runs = [train_ars(QC_LQ, settings, seed=3, overrides=SHORT, nthread=t)[0] for t in (0, 2)]
+    size = len(runs[0].observation_names)
+    assert runs[0].weights.shape == (1, 2 * (size - 1)) and np.array_equal(runs[0].weights, runs[1].weights)
+    env = gym.make(QC_LQ, overrides=SHORT)
+    zero = LinearPolicy(np.zeros_like(runs[0].weights), runs[0].observation_names, schedule="speed")
+    got = [run_episode(env, p, options={"road_seed": 7})[0]["episode_metrics"]["reward"]
+           for p in (zero, make_policy("passive", env))]
+    assert got[0] == got[1]
+
+
+def test_a_speed_schedule_needs_a_speed_in_the_observation():
+    """Asserts a schedule other than None or "speed", or the speed schedule on an observation without a speed
+    entry, raises ParameterError naming the field and the allowed values."""
+    with pytest.raises(ParameterError, match=r"ARS\.schedule must be one of \(None, 'speed'\)"):
+        ARS(schedule="time")
+    with pytest.raises(ParameterError, match="needs an observation entry 'speed'"):
+        train_ars("vv_mujoco/QuarterCarActive-v0", ARS(iterations=1, directions=1, top=1, schedule="speed"),
+                  overrides=SHORT)
+
+
 @pytest.mark.parametrize("field, value, match", [
     ("top", 17, r"ARS\.top must lie in \[1, directions = 16\]"),
     ("directions", 0, r"ARS\.directions must be an int >= 1"),

@@ -24,8 +24,7 @@ def test_every_shipped_spec_is_registered_and_valid():
     for name in available_specs():
         config = load_spec(name)
         assert config.id.startswith("vv_mujoco/") and config.id in gym.registry
-        spec = gym.spec(config.id)
-        assert spec.entry_point == ENTRY_POINT and spec.max_episode_steps == config.max_episode_steps
+        assert gym.spec(config.id).entry_point == ENTRY_POINT
     kinds = {(type(load_spec(n).vehicle.make()).__name__, load_spec(n).actuator.type) for n in available_specs()}
     assert {("QuarterCar", "active"), ("QuarterCar", "semi_active"), ("BicycleCar", "active"), ("HalfCar", "active"),
             ("FullCar", "active")} <= kinds
@@ -57,6 +56,23 @@ def test_action_rate_cost_is_the_squared_change_of_the_action():
     assert info["reward_action_rate"] == pytest.approx(-2.0, rel=1e-12)
 
 
+@pytest.mark.parametrize("make", [gym.make, vv.make_env])
+def test_an_overridden_episode_length_is_the_length_of_the_episode(make):
+    """Asserts an episode of a registered id made with ``timing.episode_seconds`` overridden to 15 s runs its
+    1500 control steps at 100 Hz and ends there with its metrics (a time limit registered at the spec's 10 s would
+    truncate it after 1000), and a 5 s override ends after 500."""
+    for seconds in (15.0, 5.0):
+        env = make("vv_mujoco/QuarterCarActive-v0", overrides={"timing": {"episode_seconds": seconds}})
+        env.reset(seed=0)
+        steps, done, info = 0, False, {}
+        while not done:
+            _, _, terminated, truncated, info = env.step(np.zeros(1, dtype=np.float32))
+            steps += 1
+            done = terminated or truncated
+        assert steps == round(100 * seconds) and truncated and not terminated
+        assert info["episode_metrics"]["steps"] == steps
+
+
 @pytest.mark.parametrize("env_id", IDS)
 def test_thousand_random_steps_stay_in_the_observation_space(env_id):
     """Asserts 1000 random steps give finite float32 observations inside the space, finite rewards equal to the sum
@@ -74,7 +90,7 @@ def test_thousand_random_steps_stay_in_the_observation_space(env_id):
         assert reward == sum(info[f"reward_{t}"] for t in REWARD_TERMS)
         if terminated or truncated:
             assert "episode_metrics" in info and np.isfinite(info["episode_metrics"]["reward"])
-            assert truncated == (steps == env.spec.max_episode_steps)
+            assert truncated == (steps == env.unwrapped.max_episode_steps)
             obs, info = env.reset()
             steps = 0
 
@@ -326,7 +342,7 @@ def test_relative_to_passive_reward_subtracts_a_separate_passive_episode_on_the_
     assert info == ref_info
     passive = _episode_rewards(gym.make(env_id), make_policy("passive", plain), info["road_seed"])
     wrapped.action_space.seed(4)
-    for k in range(plain.spec.max_episode_steps):
+    for k in range(plain.unwrapped.max_episode_steps):
         action = wrapped.action_space.sample()
         obs, reward, terminated, truncated, info = wrapped.step(action)
         ref_obs, ref_reward, *_, ref_info = plain.step(action)
@@ -456,7 +472,7 @@ def test_user_spec_file_and_vehicle_randomization(tmp_path):
     path.write_text('id = "mine/Bus-v0"\n[vehicle]\npreset = "bus_quarter_car"\nrandomize = { ms = 0.2 }\n'
                     '[actuator]\nforce_limit = 5000.0\n[timing]\nepisode_seconds = 2.0\n')
     env = vv.make_env(str(path))
-    assert env.spec.max_episode_steps == 200
+    assert env.unwrapped.max_episode_steps == 200
     masses = []
     for seed in (1, 1, 2):
         env.reset(seed=seed)

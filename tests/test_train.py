@@ -58,7 +58,8 @@ def test_ars_training_saves_a_linear_policy_that_rollout_plays_back(tmp_path):
     assert _train_script().main(args) == 0
     record = json.loads((out / "train.json").read_text())
     assert record["algo"] == "ars" and record["steps"] == 32000 and record["n_envs"] == 32
-    assert record["settings"] == {"iterations": 20, "directions": 16, "top": 8, "noise": 0.05, "step": 0.002}
+    assert record["settings"] == {"iterations": 20, "directions": 16, "top": 8, "noise": 0.05, "step": 0.002,
+                                  "schedule": None}
     assert set(record["comparison"]) == {"passive", "learned", "change_percent", "roads_better"}
     assert list(np.load(out / "evaluations.npz")["timesteps"]) == [16000, 32000]
     metrics = tmp_path / "metrics.json"

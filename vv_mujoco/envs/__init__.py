@@ -24,18 +24,14 @@ ENTRY_POINT = "vv_mujoco.envs.suspension:SuspensionEnv"
 _REGISTERED: dict[str, str] = {}
 
 
-def _steps(raw: dict) -> int:
-    timing = raw.get("timing", {})
-    seconds = timing.get("episode_seconds", 10.0)
-    rate = timing.get("control_hz", 100)
-    return int(round(seconds * rate))
-
-
 def register_envs() -> list[str]:
     """Register one Gymnasium id per shipped spec file (idempotent); return the ids.
 
-    Only the ``id`` and the episode length are read here; the full validation runs when an env is made (the test
-    suite validates every shipped spec).
+    Only the ``id`` is read here; the full validation runs when an env is made (the test suite validates every
+    shipped spec). No time limit is registered: the environment ends its own episodes at its spec's
+    ``timing.episode_seconds``, which ``overrides`` may change (a registered ``TimeLimit`` would not follow it and
+    cut such episodes short, before their end-of-episode metrics); ``gymnasium.make(id, max_episode_steps=N)``
+    still adds one.
 
     Raises
     ------
@@ -57,8 +53,7 @@ def register_envs() -> list[str]:
         ids.append(env_id)
         if _REGISTERED.get(env_id) == name and env_id in gymnasium.registry:
             continue
-        gymnasium.register(id=env_id, entry_point=ENTRY_POINT, kwargs={"spec": name},
-                           max_episode_steps=_steps(raw))
+        gymnasium.register(id=env_id, entry_point=ENTRY_POINT, kwargs={"spec": name})
         _REGISTERED[env_id] = name
     return ids
 
@@ -69,7 +64,8 @@ def registered_ids() -> list[str]:
 
 
 def make_env(spec, **kwargs):
-    """Make an environment from a spec, wrapped like ``gymnasium.make`` (time limit, order and API checks).
+    """Make an environment from a spec, wrapped like ``gymnasium.make`` (order and API checks; the environment
+    ends its episodes itself, see :func:`register_envs`).
 
     Parameters
     ----------
@@ -103,8 +99,7 @@ def make_env(spec, **kwargs):
         raise SpecError(f"environment id {spec!r} is not registered; registered ids: {registered_ids()}.{hint}")
     config = load_spec(spec, overrides=kwargs.get("overrides"))
     source = spec if isinstance(spec, dict) else str(spec)
-    env_spec = EnvSpec(id=config.id, entry_point=ENTRY_POINT, max_episode_steps=config.max_episode_steps,
-                       kwargs={"spec": source})
+    env_spec = EnvSpec(id=config.id, entry_point=ENTRY_POINT, kwargs={"spec": source})
     return gymnasium.make(env_spec, **kwargs)
 
 

@@ -18,7 +18,15 @@ return scales with the road's class and speed over more than a decade, and on on
 
 A linear policy can be optimal on the full-state ``lq`` tasks (``reward.kind = "lq"``): their optimum, the LQR of
 the twin, is linear in the state their observation holds and the same at every speed. With preview it is not: the
-optimum's gains on the heights ahead change with the speed, which one linear policy cannot follow.
+optimum's gains on the heights ahead change with the speed, which one linear policy cannot follow. The speed
+schedule (``ARS.schedule = "speed"``) makes the gains an affine function of the speed instead, the classical gain
+schedule on a measured variable: with ``x`` the normalized observation without its speed entry and ``s`` the
+normalized speed,
+
+.. math::  a = \mathrm{clip}\left(W_0 x + s\,W_1 x, -1, 1\right), \qquad W = [W_0\;W_1],
+
+which at any one speed is a linear policy of the state with no constant term (the plain policy's weight on the
+speed entry is one: a static force wherever the speed is not the training mean).
 """
 
 from __future__ import annotations
@@ -51,6 +59,9 @@ class ARS:
         Perturbation size ``nu`` [action per observation unit], > 0.
     step : float
         Step size ``alpha`` [action per observation unit], > 0.
+    schedule : {None, "speed"}
+        None: the plain linear policy of the whole observation; ``"speed"``: gains scheduled on the speed (module
+        docstring), for observations with a ``speed`` entry.
     """
 
     iterations: int = 200
@@ -58,6 +69,7 @@ class ARS:
     top: int = 8
     noise: float = 0.002
     step: float = 0.002
+    schedule: str | None = None
 
     def __post_init__(self):
         for name in ("iterations", "directions", "top"):
@@ -71,32 +83,59 @@ class ARS:
             if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
                 raise ParameterError(f"ARS.{name} must be a finite number > 0 [action per observation unit], "
                                      f"got {value!r}")
+        _check_schedule("ARS.schedule", self.schedule)
+
+
+SCHEDULES = (None, "speed")
+
+
+def _check_schedule(field: str, schedule) -> None:
+    if schedule not in SCHEDULES:
+        raise ParameterError(f"{field} must be one of {SCHEDULES}, got {schedule!r}")
+
+
+def _speed_index(names: list, schedule) -> int | None:
+    """The position of the scheduling speed in the observation ``names`` (None without a schedule)."""
+    _check_schedule("schedule", schedule)
+    if schedule is None:
+        return None
+    if "speed" not in names:
+        raise ParameterError(f"schedule='speed' needs an observation entry 'speed', the observation is {names}")
+    return names.index("speed")
 
 
 class LinearPolicy:
-    """The deterministic linear policy ``a = clip(W (o - mean) / std, -1, 1)`` of an environment's observation.
+    """The deterministic linear policy ``a = clip(W (o - mean) / std, -1, 1)`` of an environment's observation, or
+    with ``schedule="speed"`` its gain schedule on the speed (module docstring).
 
     Parameters
     ----------
-    weights : array_like, shape (n_actions, n_observations)
-        ``W`` [action per normalized observation unit].
+    weights : array_like, shape (n_actions, n_features)
+        ``W`` [action per normalized observation unit]; ``n_features`` is ``n_observations``, or with the speed
+        schedule ``2 (n_observations - 1)`` (``[W_0 W_1]``, each over the observation without its speed entry).
     observation_names : sequence of str
-        The observation entries ``W``'s columns read (the environment's ``observation_names``); checked against
-        each environment the policy drives.
+        The observation entries the policy reads (the environment's ``observation_names``); checked against each
+        environment the policy drives.
     env_id : str, optional
         The environment the policy was trained on (recorded, not checked).
     mean, std : array_like, shape (n_observations,), optional
         The observation's normalization [observation units] (default 0 and 1); ``std`` > 0.
+    schedule : {None, "speed"}
+        The gain schedule; ``"speed"`` needs an observation entry named ``speed``.
     """
 
-    def __init__(self, weights, observation_names, env_id: str | None = None, *, mean=None, std=None):
+    def __init__(self, weights, observation_names, env_id: str | None = None, *, mean=None, std=None,
+                 schedule: str | None = None):
         self.weights = np.array(weights, dtype=float)
         self.observation_names = [str(n) for n in observation_names]
         self.env_id = env_id
+        self.schedule = schedule
+        self.speed_index = _speed_index(self.observation_names, schedule)
         size = len(self.observation_names)
-        if self.weights.ndim != 2 or self.weights.shape[1] != size:
-            raise ParameterError(f"weights must have shape (n_actions, {size}) for {size} observation names, got "
-                                 f"{self.weights.shape}")
+        features = size if schedule is None else 2 * (size - 1)
+        if self.weights.ndim != 2 or self.weights.shape[1] != features:
+            raise ParameterError(f"weights must have shape (n_actions, {features}) for {size} observation names and "
+                                 f"schedule={schedule!r}, got {self.weights.shape}")
         self.mean = np.zeros(size) if mean is None else np.array(mean, dtype=float)
         self.std = np.ones(size) if std is None else np.array(std, dtype=float)
         if self.mean.shape != (size,) or self.std.shape != (size,):
@@ -109,8 +148,14 @@ class LinearPolicy:
 
     def act(self, obs) -> np.ndarray:
         """Actions (float32) of one observation (n_observations,) or a batch (n, n_observations)."""
-        x = (np.asarray(obs, dtype=float) - self.mean) / self.std
+        x = features(np.asarray(obs, dtype=float) - self.mean, self.std, self.speed_index) / self.scale
         return np.clip(x @ self.weights.T, -1.0, 1.0).astype(np.float32)
+
+    @property
+    def scale(self) -> np.ndarray:
+        """The normalization of each feature, (n_features,) [observation units]: ``std``, or with the speed
+        schedule ``std`` without its speed entry, twice."""
+        return feature_scale(self.std, self.speed_index)
 
     def step(self, env, obs):
         """One control step of ``env`` (the policy interface of :mod:`vv_mujoco.envs.policies`)."""
@@ -123,7 +168,8 @@ class LinearPolicy:
     def save(self, path) -> Path:
         """Write the policy to ``path`` (.npz: the weights and a JSON header); returns the path."""
         path = writable_path("path", path)
-        header = json.dumps({"observation_names": self.observation_names, "env_id": self.env_id})
+        header = json.dumps({"observation_names": self.observation_names, "env_id": self.env_id,
+                             "schedule": self.schedule})
         with open(path, "wb") as handle:
             np.savez(handle, weights=self.weights, mean=self.mean, std=self.std, header=np.array(header))
         return path
@@ -140,7 +186,26 @@ class LinearPolicy:
         except (ValueError, KeyError, OSError) as error:
             raise ParameterError(f"{path} is not a linear policy saved by LinearPolicy.save ({error})") from None
         return cls(arrays["weights"], header["observation_names"], header.get("env_id"), mean=arrays["mean"],
-                   std=arrays["std"])
+                   std=arrays["std"], schedule=header.get("schedule"))
+
+
+def features(centered: np.ndarray, std: np.ndarray, speed_index: int | None) -> np.ndarray:
+    """The policy's features of centered observations ``o - mean`` (..., n) before their normalization: the
+    observations themselves, or with the speed schedule ``[d, s d]`` with ``d`` the centered observation without
+    its speed entry and ``s = (v - mean_v) / std_v`` the normalized speed, (..., 2 (n - 1))."""
+    if speed_index is None:
+        return centered
+    s = centered[..., speed_index:speed_index + 1] / std[speed_index]
+    d = np.delete(centered, speed_index, axis=-1)
+    return np.concatenate([d, s * d], axis=-1)
+
+
+def feature_scale(std: np.ndarray, speed_index: int | None) -> np.ndarray:
+    """The normalization of :func:`features`, (n_features,) [observation units]."""
+    if speed_index is None:
+        return std
+    rest = np.delete(std, speed_index)
+    return np.concatenate([rest, rest])
 
 
 def train_ars(spec, settings: ARS = ARS(), *, seed: int = 0, overrides: dict | None = None,
@@ -177,22 +242,25 @@ def train_ars(spec, settings: ARS = ARS(), *, seed: int = 0, overrides: dict | N
     envs = make_vec(spec, 2 * n, nthread=nthread, overrides=overrides, episode_metrics=False)
     names = list(envs.observation_names)
     env_id = envs.config.id
-    weights = np.zeros(envs.single_action_space.shape + envs.single_observation_space.shape)
-    moments = np.zeros((3, weights.shape[1]))  # count, sum and sum of squares of the observations seen
-    mean, std = np.zeros(weights.shape[1]), np.ones(weights.shape[1])
+    size = len(names)
+    mean, std = np.zeros(size), np.ones(size)
+    moments = np.zeros((3, size))  # count, sum and sum of squares of the observations seen
     rng = np.random.default_rng(seed)
     history = {"road_seed": [], "mean_return": []}
     try:
+        speed_index = _speed_index(names, settings.schedule)
+        weights = np.zeros(envs.single_action_space.shape + (size if speed_index is None else 2 * (size - 1),))
         # the statistics start from one episode of the passive car (W = 0), so the first updates already see
         # normalized observations
-        _episode_returns(envs, np.zeros((2 * n,) + weights.shape), mean, int(rng.integers(0, TRAIN_ROAD_SEEDS)),
-                         moments)
+        _episode_returns(envs, np.zeros((2 * n,) + weights.shape), mean, std, speed_index,
+                         int(rng.integers(0, TRAIN_ROAD_SEEDS)), moments)
         mean, std = _normalization(moments)
         for iteration in range(settings.iterations):
             deltas = rng.standard_normal((n,) + weights.shape)
             candidates = np.concatenate([weights + settings.noise * deltas, weights - settings.noise * deltas])
             road_seed = int(rng.integers(0, TRAIN_ROAD_SEEDS))
-            returns = _episode_returns(envs, candidates / std, mean, road_seed, moments)
+            returns = _episode_returns(envs, candidates / feature_scale(std, speed_index), mean, std, speed_index,
+                                       road_seed, moments)
             plus, minus = returns[:n], returns[n:]
             best = np.argsort(-np.maximum(plus, minus), kind="stable")[:settings.top]
             sigma = np.concatenate([plus[best], minus[best]]).std()
@@ -202,12 +270,12 @@ def train_ars(spec, settings: ARS = ARS(), *, seed: int = 0, overrides: dict | N
             mean, std = _normalization(moments)
             history["road_seed"].append(road_seed)
             history["mean_return"].append(float(returns.mean()))
-            policy = LinearPolicy(weights, names, env_id, mean=mean, std=std)
-            if callback is not None and callback(iteration, policy) is False:
+            if callback is not None and callback(iteration, LinearPolicy(
+                    weights, names, env_id, mean=mean, std=std, schedule=settings.schedule)) is False:
                 break
     finally:
         envs.close()
-    return LinearPolicy(weights, names, env_id, mean=mean, std=std), history
+    return LinearPolicy(weights, names, env_id, mean=mean, std=std, schedule=settings.schedule), history
 
 
 def _normalization(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -218,9 +286,11 @@ def _normalization(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return mean, np.where(std > 1e-8 * np.maximum(np.abs(mean), 1.0), std, 1.0)
 
 
-def _episode_returns(envs, gains: np.ndarray, mean: np.ndarray, road_seed: int, moments: np.ndarray) -> np.ndarray:
-    """Each car's return over one episode on road ``road_seed``, car i acting ``clip(gains[i] (o - mean))``; adds
-    the observations of the episode to ``moments`` (count, sum, sum of squares)."""
+def _episode_returns(envs, gains: np.ndarray, mean: np.ndarray, std: np.ndarray, speed_index: int | None,
+                     road_seed: int, moments: np.ndarray) -> np.ndarray:
+    """Each car's return over one episode on road ``road_seed``, car i acting ``clip(gains[i] f(o - mean))`` with
+    ``f`` the :func:`features` (the speed normalized by ``std``); adds the observations of the episode to
+    ``moments`` (count, sum, sum of squares)."""
     obs, _ = envs.reset(options={"road_seed": road_seed})
     total = np.zeros(envs.num_envs)
     done = np.zeros(envs.num_envs, dtype=bool)
@@ -229,7 +299,8 @@ def _episode_returns(envs, gains: np.ndarray, mean: np.ndarray, road_seed: int, 
         moments[0] += live.shape[0]
         moments[1] += live.sum(axis=0, dtype=float)
         moments[2] += np.square(live, dtype=float).sum(axis=0)
-        actions = np.clip(np.einsum("nij,nj->ni", gains, obs - mean), -1.0, 1.0).astype(np.float32)
+        centered = features(obs - mean, std, speed_index)
+        actions = np.clip(np.einsum("nij,nj->ni", gains, centered), -1.0, 1.0).astype(np.float32)
         obs, reward, terminated, truncated, _ = envs.step(actions)
         total += np.where(done, 0.0, reward)
         done |= terminated | truncated
