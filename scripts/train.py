@@ -22,9 +22,8 @@ observation, ``2 N`` cars of the native vector env per iteration on one training
 ``steps / (2 N max_episode_steps)`` iterations; ``--hyper`` sets the fields of :class:`vv_mujoco.envs.ars.ARS`
 (``directions``, ``top``, ``noise``, ``step``, and ``schedule=speed`` for gains scheduled on the speed). Every
 ``--eval-freq`` steps the policy's mean return on the evaluation roads is printed and kept in ``evaluations.npz``;
-the final policy (no selection) is saved as
-``model.npz`` (a :class:`~vv_mujoco.envs.ars.LinearPolicy`, which ``vv-mujoco benchmark --policy`` takes) and
-compared with the passive car like the others.
+the final policy (no selection) is saved as ``model.npz`` (a :class:`~vv_mujoco.envs.ars.LinearPolicy`, which
+``vv-mujoco benchmark --policy`` takes) and compared with the passive car like the others.
 """
 
 from __future__ import annotations

@@ -26,7 +26,7 @@ normalized speed,
 .. math::  a = \mathrm{clip}\left(W_0 x + s\,W_1 x, -1, 1\right), \qquad W = [W_0\;W_1],
 
 which at any one speed is a linear policy of the state with no constant term (the plain policy's weight on the
-speed entry is one: a static force wherever the speed is not the training mean).
+speed entry acts as one: a constant force wherever the speed is not the training mean).
 """
 
 from __future__ import annotations
@@ -148,14 +148,14 @@ class LinearPolicy:
 
     def act(self, obs) -> np.ndarray:
         """Actions (float32) of one observation (n_observations,) or a batch (n, n_observations)."""
-        x = features(np.asarray(obs, dtype=float) - self.mean, self.std, self.speed_index) / self.scale
+        x = _features(np.asarray(obs, dtype=float) - self.mean, self.std, self.speed_index) / self.scale
         return np.clip(x @ self.weights.T, -1.0, 1.0).astype(np.float32)
 
     @property
     def scale(self) -> np.ndarray:
         """The normalization of each feature, (n_features,) [observation units]: ``std``, or with the speed
         schedule ``std`` without its speed entry, twice."""
-        return feature_scale(self.std, self.speed_index)
+        return _feature_scale(self.std, self.speed_index)
 
     def step(self, env, obs):
         """One control step of ``env`` (the policy interface of :mod:`vv_mujoco.envs.policies`)."""
@@ -189,7 +189,7 @@ class LinearPolicy:
                    std=arrays["std"], schedule=header.get("schedule"))
 
 
-def features(centered: np.ndarray, std: np.ndarray, speed_index: int | None) -> np.ndarray:
+def _features(centered: np.ndarray, std: np.ndarray, speed_index: int | None) -> np.ndarray:
     """The policy's features of centered observations ``o - mean`` (..., n) before their normalization: the
     observations themselves, or with the speed schedule ``[d, s d]`` with ``d`` the centered observation without
     its speed entry and ``s = (v - mean_v) / std_v`` the normalized speed, (..., 2 (n - 1))."""
@@ -200,8 +200,8 @@ def features(centered: np.ndarray, std: np.ndarray, speed_index: int | None) -> 
     return np.concatenate([d, s * d], axis=-1)
 
 
-def feature_scale(std: np.ndarray, speed_index: int | None) -> np.ndarray:
-    """The normalization of :func:`features`, (n_features,) [observation units]."""
+def _feature_scale(std: np.ndarray, speed_index: int | None) -> np.ndarray:
+    """The normalization of :func:`_features`, (n_features,) [observation units]."""
     if speed_index is None:
         return std
     rest = np.delete(std, speed_index)
@@ -259,7 +259,7 @@ def train_ars(spec, settings: ARS = ARS(), *, seed: int = 0, overrides: dict | N
             deltas = rng.standard_normal((n,) + weights.shape)
             candidates = np.concatenate([weights + settings.noise * deltas, weights - settings.noise * deltas])
             road_seed = int(rng.integers(0, TRAIN_ROAD_SEEDS))
-            returns = _episode_returns(envs, candidates / feature_scale(std, speed_index), mean, std, speed_index,
+            returns = _episode_returns(envs, candidates / _feature_scale(std, speed_index), mean, std, speed_index,
                                        road_seed, moments)
             plus, minus = returns[:n], returns[n:]
             best = np.argsort(-np.maximum(plus, minus), kind="stable")[:settings.top]
@@ -289,7 +289,7 @@ def _normalization(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _episode_returns(envs, gains: np.ndarray, mean: np.ndarray, std: np.ndarray, speed_index: int | None,
                      road_seed: int, moments: np.ndarray) -> np.ndarray:
     """Each car's return over one episode on road ``road_seed``, car i acting ``clip(gains[i] f(o - mean))`` with
-    ``f`` the :func:`features` (the speed normalized by ``std``); adds the observations of the episode to
+    ``f`` the :func:`_features` (the speed normalized by ``std``); adds the observations of the episode to
     ``moments`` (count, sum, sum of squares)."""
     obs, _ = envs.reset(options={"road_seed": road_seed})
     total = np.zeros(envs.num_envs)
@@ -299,7 +299,7 @@ def _episode_returns(envs, gains: np.ndarray, mean: np.ndarray, std: np.ndarray,
         moments[0] += live.shape[0]
         moments[1] += live.sum(axis=0, dtype=float)
         moments[2] += np.square(live, dtype=float).sum(axis=0)
-        centered = features(obs - mean, std, speed_index)
+        centered = _features(obs - mean, std, speed_index)
         actions = np.clip(np.einsum("nij,nj->ni", gains, centered), -1.0, 1.0).astype(np.float32)
         obs, reward, terminated, truncated, _ = envs.step(actions)
         total += np.where(done, 0.0, reward)
