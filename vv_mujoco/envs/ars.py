@@ -132,7 +132,7 @@ class LinearPolicy:
         self.schedule = schedule
         self.speed_index = _speed_index(self.observation_names, schedule)
         size = len(self.observation_names)
-        features = size if schedule is None else 2 * (size - 1)
+        features = _feature_count(size, self.speed_index)
         if self.weights.ndim != 2 or self.weights.shape[1] != features:
             raise ParameterError(f"weights must have shape (n_actions, {features}) for {size} observation names and "
                                  f"schedule={schedule!r}, got {self.weights.shape}")
@@ -200,6 +200,11 @@ def _features(centered: np.ndarray, std: np.ndarray, speed_index: int | None) ->
     return np.concatenate([d, s * d], axis=-1)
 
 
+def _feature_count(size: int, speed_index: int | None) -> int:
+    """How many features :func:`_features` makes of an observation of ``size`` entries."""
+    return size if speed_index is None else 2 * (size - 1)
+
+
 def _feature_scale(std: np.ndarray, speed_index: int | None) -> np.ndarray:
     """The normalization of :func:`_features`, (n_features,) [observation units]."""
     if speed_index is None:
@@ -249,7 +254,7 @@ def train_ars(spec, settings: ARS = ARS(), *, seed: int = 0, overrides: dict | N
     history = {"road_seed": [], "mean_return": []}
     try:
         speed_index = _speed_index(names, settings.schedule)
-        weights = np.zeros(envs.single_action_space.shape + (size if speed_index is None else 2 * (size - 1),))
+        weights = np.zeros(envs.single_action_space.shape + (_feature_count(size, speed_index),))
         # the statistics start from one episode of the passive car (W = 0), so the first updates already see
         # normalized observations
         _episode_returns(envs, np.zeros((2 * n,) + weights.shape), mean, std, speed_index,
